@@ -1,0 +1,244 @@
+// robust/src/predicates.cc — the public predicates: triage, then shortcuts, then exact stages;
+// per-thread stage counters.
+#include "nusselt/robust/predicates.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "nusselt/robust/error.h"
+#include "nusselt/robust/stats.h"
+#include "stages.h"
+#include "triage_inline.h"
+
+namespace nusselt::robust {
+namespace internal {
+namespace {
+
+// Counters of this thread. constinit: constant-initialised, so no TLS guard on access;
+// initial-exec: one segment-relative load even in a shared library.
+#if defined(__GNUC__)
+[[gnu::tls_model("initial-exec")]]
+#endif
+constinit thread_local PredicateStats tls_stats{};
+
+inline void Count(StageCounts& c, Stage s) {
+  switch (s) {
+    case Stage::kTriage:
+      ++c.triage;
+      break;
+    case Stage::kShortcut:
+      ++c.shortcut;
+      break;
+    case Stage::kExpansion:
+      ++c.expansion;
+      break;
+    case Stage::kGmp:
+      ++c.gmp;
+      break;
+  }
+}
+
+// ---- Non-finite input: named in the error message ----
+
+struct Named {
+  const char* name;
+  const Vec3* v;
+};
+
+[[noreturn]] void ThrowNonFinite(const char* predicate, const char* name, const Vec3& v) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s: argument %s = (%g, %g, %g) has a NaN or infinite coordinate",
+                predicate, name, v.x, v.y, v.z);
+  throw Error(ErrorCode::kNonFiniteInput, buf);
+}
+
+template <std::size_t N>
+void RequireFinite(const char* predicate, const Named (&args)[N]) {
+  for (const Named& a : args) {
+    if (!AllFinite(*a.v)) ThrowNonFinite(predicate, a.name, *a.v);
+  }
+}
+
+void RequireFinite(const char* predicate, const char* name, const GreatCircle& c) {
+  if (c.is_plane()) {
+    if (!AllFinite(c.n())) ThrowNonFinite(predicate, name, c.n());
+  } else {
+    if (!AllFinite(c.a())) ThrowNonFinite(predicate, name, c.a());
+    if (!AllFinite(c.b())) ThrowNonFinite(predicate, name, c.b());
+  }
+}
+
+inline bool IsZero(const Vec3& v) { return v.x == 0.0 && v.y == 0.0 && v.z == 0.0; }
+
+// ---- Chains without counting (used inside other predicates) ----
+
+Decided OrientChain(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  if (const auto s = triage::Certain(triage::Orient(x, a, b, c))) return {*s, Stage::kTriage};
+  RequireFinite("robust::Orient", {{"x", &x}, {"a", &a}, {"b", &b}, {"c", &c}});
+  return OrientExact(x, a, b, c);
+}
+
+Decided PlaneSideChain(const Vec3& x, const Vec3& n, const Vec3& v) {
+  if (const auto s = triage::Certain(triage::PlaneSide(x, n, v))) return {*s, Stage::kTriage};
+  RequireFinite("robust::PlaneSide", {{"x", &x}, {"n", &n}, {"v", &v}});
+  return PlaneSideExact(x, n, v);
+}
+
+Sign SideSign(const Vec3& x, const GreatCircle& c, const Vec3& v) {
+  return c.is_plane() ? PlaneSideChain(x, c.n(), v).sign : OrientChain(x, c.a(), c.b(), v).sign;
+}
+
+// Same circle up to orientation, decided combinatorially (exact equality of inputs).
+bool SameCircle(const GreatCircle& c, const GreatCircle& d) {
+  if (c.is_plane() != d.is_plane()) return false;
+  if (c.is_plane()) return c.n() == d.n() || c.n() == -d.n();
+  return (c.a() == d.a() && c.b() == d.b()) || (c.a() == d.b() && c.b() == d.a());
+}
+
+// Degenerate circle, decided combinatorially: n = 0 for these inputs whatever the arithmetic.
+bool ObviouslyDegenerate(const Vec3& x, const GreatCircle& c) {
+  if (c.is_plane()) return IsZero(c.n());
+  return c.a() == c.b() || c.a() == x || c.b() == x;
+}
+
+Decided ImplicitSideChain(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                          const GreatCircle& c3) {
+  if (const auto s = triage::Certain(triage::ImplicitSide(x, c1, c2, c3))) {
+    return {*s, Stage::kTriage};
+  }
+  if (!AllFinite(x)) ThrowNonFinite("robust::ImplicitSide", "x", x);
+  RequireFinite("robust::ImplicitSide", "c1", c1);
+  RequireFinite("robust::ImplicitSide", "c2", c2);
+  RequireFinite("robust::ImplicitSide", "c3", c3);
+  return ImplicitSideExact(x, c1, c2, c3);
+}
+
+}  // namespace
+
+// ---- Exact stages ----
+
+Decided OrientExact(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Two equal points among x, a, b, c give a zero row or two equal rows: exactly zero. Meshes
+  // produce these constantly (shared endpoints, a vertex of the edge itself).
+  if (a == b || a == c || b == c || a == x || b == x || c == x)
+    return {Sign::Zero, Stage::kShortcut};
+  if (OrientExpansionSafe(x, a, b, c)) {
+    if (const auto s = OrientExpansion(x, a, b, c)) return {*s, Stage::kExpansion};
+  }
+  return {OrientGmp(x, a, b, c), Stage::kGmp};
+}
+
+Decided PlaneSideExact(const Vec3& x, const Vec3& n, const Vec3& v) {
+  if (v == x || IsZero(n)) return {Sign::Zero, Stage::kShortcut};
+  if (PlaneSideExpansionSafe(x, n, v)) {
+    if (const auto s = PlaneSideExpansion(x, n, v)) return {*s, Stage::kExpansion};
+  }
+  return {PlaneSideGmp(x, n, v), Stage::kGmp};
+}
+
+Decided ImplicitSideExact(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                          const GreatCircle& c3) {
+  // A repeated or degenerate circle gives two dependent rows or a zero row.
+  if (SameCircle(c1, c2) || SameCircle(c1, c3) || SameCircle(c2, c3) ||
+      ObviouslyDegenerate(x, c1) || ObviouslyDegenerate(x, c2) || ObviouslyDegenerate(x, c3)) {
+    return {Sign::Zero, Stage::kShortcut};
+  }
+  const GreatCircle *e, *o2, *o3;
+  int sign;
+  if (triage::EdgeFirst(c1, c2, c3, e, o2, o3, sign)) {
+    // det = L2(A) L3(B) - L2(B) L3(A): when a product is exactly zero, or the two products have
+    // opposite signs, the exact signs of the four side values decide.
+    const Sign s2a = SideSign(x, *o2, e->a()), s3b = SideSign(x, *o3, e->b());
+    const Sign s2b = SideSign(x, *o2, e->b()), s3a = SideSign(x, *o3, e->a());
+    const Sign p = s2a * s3b, q = s2b * s3a;
+    const Sign s = static_cast<Sign>(sign);
+    if (q == Sign::Zero) return {s * p, Stage::kShortcut};
+    if (p == Sign::Zero || p != q) return {s * (-q), Stage::kShortcut};
+  }
+  if (ImplicitSideExpansionSafe(x, c1, c2, c3)) {
+    if (const auto s = ImplicitSideExpansion(x, c1, c2, c3)) return {*s, Stage::kExpansion};
+  }
+  return {ImplicitSideGmp(x, c1, c2, c3), Stage::kGmp};
+}
+
+}  // namespace internal
+
+// ---- Public predicates ----
+
+namespace {
+// The slow paths are kept out of line so that the triage stays small enough to inline.
+[[gnu::noinline]] Sign OrientSlow(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  internal::RequireFinite("robust::Orient", {{"x", &x}, {"a", &a}, {"b", &b}, {"c", &c}});
+  const internal::Decided d = internal::OrientExact(x, a, b, c);
+  internal::Count(internal::tls_stats.orient, d.stage);
+  return d.sign;
+}
+
+[[gnu::noinline]] Sign PlaneSideSlow(const Vec3& x, const Vec3& n, const Vec3& v) {
+  internal::RequireFinite("robust::PlaneSide", {{"x", &x}, {"n", &n}, {"v", &v}});
+  const internal::Decided d = internal::PlaneSideExact(x, n, v);
+  internal::Count(internal::tls_stats.plane_side, d.stage);
+  return d.sign;
+}
+}  // namespace
+
+Sign Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const internal::TriageValue t = internal::triage::Orient(x, a, b, c);
+  if (t.value > t.bound) {
+    ++internal::tls_stats.orient.triage;
+    return Sign::Positive;
+  }
+  if (-t.value > t.bound) {
+    ++internal::tls_stats.orient.triage;
+    return Sign::Negative;
+  }
+  return OrientSlow(x, a, b, c);
+}
+
+Sign PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v) {
+  const internal::TriageValue t = internal::triage::PlaneSide(x, n, v);
+  if (t.value > t.bound) {
+    ++internal::tls_stats.plane_side.triage;
+    return Sign::Positive;
+  }
+  if (-t.value > t.bound) {
+    ++internal::tls_stats.plane_side.triage;
+    return Sign::Negative;
+  }
+  return PlaneSideSlow(x, n, v);
+}
+
+Sign CircleSide(const Vec3& x, const GreatCircle& c, const Vec3& v) {
+  return c.is_plane() ? PlaneSide(x, c.n(), v) : Orient(x, c.a(), c.b(), v);
+}
+
+Sign ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                  const GreatCircle& c3) {
+  const internal::Decided d = internal::ImplicitSideChain(x, c1, c2, c3);
+  internal::Count(internal::tls_stats.implicit_side, d.stage);
+  return d.sign;
+}
+
+Sign CompareAlongArc(const Vec3& x, const Vec3& a, const Vec3& b, const GreatCircle& d1,
+                     const GreatCircle& d2) {
+  // The side tests also reject non-finite input (every argument enters one of them).
+  const Sign s1a = internal::SideSign(x, d1, a), s1b = internal::SideSign(x, d1, b);
+  const Sign s2a = internal::SideSign(x, d2, a), s2b = internal::SideSign(x, d2, b);
+  if (s1a == s1b || s2a == s2b) {
+    throw Error(ErrorCode::kPrecondition,
+                std::string("robust::CompareAlongArc: circle ") + (s1a == s1b ? "d1" : "d2") +
+                    " does not cross the arc a -> b (both endpoints on the same side, or on it)");
+  }
+  // sign(n_i . A - n_i . B): the side of a if a is off the circle, else minus the side of b.
+  const Sign sigma1 = s1a != Sign::Zero ? s1a : -s1b;
+  const Sign sigma2 = s2a != Sign::Zero ? s2a : -s2b;
+  const internal::Decided d = internal::ImplicitSideChain(x, GreatCircle::Edge(a, b), d2, d1);
+  internal::Count(internal::tls_stats.compare_along_arc, d.stage);
+  return sigma1 * sigma2 * d.sign;
+}
+
+PredicateStats ThreadPredicateStats() { return internal::tls_stats; }
+void ResetThreadPredicateStats() { internal::tls_stats = PredicateStats{}; }
+
+}  // namespace nusselt::robust

@@ -1,0 +1,186 @@
+// robust/src/triage_inline.h — internal: the triage stages, inline so that the public
+// predicates evaluate them without a call. See triage.cc for the notation (u = 2^-53, eta).
+#pragma once
+
+#include <cmath>
+#include <optional>
+
+#include "stages.h"
+
+#if defined(__FAST_MATH__)
+#error "nusselt/robust must not be compiled with -ffast-math: it breaks every error bound"
+#endif
+
+namespace nusselt::robust::internal::triage {
+
+inline constexpr double kU = 0x1p-53;
+
+// ---- Orient: det(d, e, f) with d = fl(a - x), e = fl(b - x), f = fl(c - x) ----
+//
+// Evaluated as det = (t1 + t2) + t3, t1 = d.x * (e.y f.z - e.z f.y), t2, t3 cyclically.
+// Let P = sum over the six elementary products |d_i e_j f_k| (exact, of the rounded d, e, f).
+// (a) Rounding the differences: each elementary product of the true differences D, E, F equals
+//     d_i e_j f_k / ((1 + d1)(1 + d2)(1 + d3)), so |det(D,E,F) - det(d,e,f)| <= (3u + 7u^2) P.
+// (b) Evaluating det(d,e,f): every elementary product passes through at most 5 roundings
+//     (product, difference, product, two sums), so the error is <= ((1+u)^5 - 1) P
+//     <= (5u + 11u^2) P.
+// (c) P itself is computed as Pc = (|d.x| (|p1| + |p2|) + ...) with at most 5 roundings per
+//     term, so P <= Pc (1 + 5u + 16u^2).
+// Together |exact - det| <= (8u + 18u^2)(1 + 5u + 16u^2) Pc <= (8u + 59u^2) Pc; two more
+// roundings while forming the bound (one product, one sum) ask for (8 + 80u) u.
+// (d) Underflow: the products p may carry eta each, multiplied by |d_i| later, and each t may
+//     carry eta: at most (|d.x| + |d.y| + |d.z|) 2^-1074 (1 + 5u) + 3 * 2^-1075 in total, covered
+//     by (|d.x| + |d.y| + |d.z|) 2^-1073 + 2^-1072 (factor 2 of slack also absorbs the eta lost in
+//     Pc and in forming this term).
+// Valid for all finite inputs as long as nothing overflows; on overflow or non-finite input Pc
+// is +inf or NaN (every input coordinate enters Pc through a product), so the triage is never
+// certain. Constant 8 + 80u = 8 + 5 * 2^-49 is exactly representable.
+inline constexpr double kOrientErr = (8.0 + 80.0 * kU) * kU;
+
+inline TriageValue Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double dx = a.x - x.x, dy = a.y - x.y, dz = a.z - x.z;
+  const double ex = b.x - x.x, ey = b.y - x.y, ez = b.z - x.z;
+  const double fx = c.x - x.x, fy = c.y - x.y, fz = c.z - x.z;
+  const double p1 = ey * fz, p2 = ez * fy;
+  const double p3 = ez * fx, p4 = ex * fz;
+  const double p5 = ex * fy, p6 = ey * fx;
+  const double det = (dx * (p1 - p2) + dy * (p3 - p4)) + dz * (p5 - p6);
+  const double adx = std::fabs(dx), ady = std::fabs(dy), adz = std::fabs(dz);
+  const double perm =
+      (adx * (std::fabs(p1) + std::fabs(p2)) + ady * (std::fabs(p3) + std::fabs(p4))) +
+      adz * (std::fabs(p5) + std::fabs(p6));
+  const double tiny = ((adx + ady) + adz) * 0x1p-1073 + 0x1p-1072;
+  return {det, kOrientErr * perm + tiny};
+}
+
+// ---- PlaneSide: n . d with d = fl(v - x), evaluated as (n.x d.x + n.y d.y) + n.z d.z ----
+//
+// P = sum |n_i d_i|. Rounding d: (u + u^2) P. Evaluation: at most 3 roundings per term,
+// ((1+u)^3 - 1) P <= (3u + 4u^2) P. Pc has at most 3 roundings per term: P <= Pc (1 + 3u + 7u^2).
+// Total (4u + 5u^2)(1 + 3u + 7u^2) Pc <= (4u + 18u^2) Pc; with two roundings forming the bound,
+// (4 + 32u) u. Underflow: three products with eta each, 3 * 2^-1075 (and the eta lost in Pc) are
+// covered by 2^-1071. Non-finite input makes Pc +inf or NaN. 4 + 32u = 4 + 2^-48 is exact.
+inline constexpr double kPlaneSideErr = (4.0 + 32.0 * kU) * kU;
+
+inline TriageValue PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v) {
+  const double dx = v.x - x.x, dy = v.y - x.y, dz = v.z - x.z;
+  const double tx = n.x * dx, ty = n.y * dy, tz = n.z * dz;
+  const double s = (tx + ty) + tz;
+  const double perm = (std::fabs(tx) + std::fabs(ty)) + std::fabs(tz);
+  return {s, kPlaneSideErr * perm + 0x1p-1071};
+}
+
+inline std::optional<Sign> Certain(const TriageValue& t) {
+  // Comparisons with NaN are false, so a NaN bound or value is never certain.
+  if (t.value > t.bound) return Sign::Positive;
+  if (-t.value > t.bound) return Sign::Negative;
+  return std::nullopt;
+}
+
+// ---- ImplicitSide ----
+//
+// A side value L(v) = n_c . (v - x) of a circle c, for v - x already rounded into (ax, ay, az):
+// for an edge circle it is the Orient evaluation above with d = fl(v - x) and (e, f) the
+// circle's endpoints minus x; for a plane it is the PlaneSide evaluation. Both bounds are
+// absolute error bounds on L.
+struct CircleTerms {
+  bool plane;
+  // edge: the rounded cross product n = e x f and |e_y f_z| + |e_z f_y| (etc.) per component;
+  // plane: the normal and its absolute values.
+  double nx, ny, nz, mx, my, mz;
+};
+
+inline CircleTerms Terms(const Vec3& x, const GreatCircle& c) {
+  if (c.is_plane()) {
+    const Vec3& n = c.n();
+    return {true, n.x, n.y, n.z, std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
+  }
+  const double ex = c.a().x - x.x, ey = c.a().y - x.y, ez = c.a().z - x.z;
+  const double fx = c.b().x - x.x, fy = c.b().y - x.y, fz = c.b().z - x.z;
+  const double p1 = ey * fz, p2 = ez * fy;
+  const double p3 = ez * fx, p4 = ex * fz;
+  const double p5 = ex * fy, p6 = ey * fx;
+  return {false,
+          p1 - p2,
+          p3 - p4,
+          p5 - p6,
+          std::fabs(p1) + std::fabs(p2),
+          std::fabs(p3) + std::fabs(p4),
+          std::fabs(p5) + std::fabs(p6)};
+}
+
+// L for the rounded difference (dx, dy, dz). Edge: det(e, f, d) = d . (e x f), the same
+// operations as Orient(x, e, f, d) in the same order, so kOrientErr applies; plane: n . d with
+// the PlaneSide operations, so kPlaneSideErr applies.
+inline TriageValue Side(const CircleTerms& t, double dx, double dy, double dz) {
+  const double adx = std::fabs(dx), ady = std::fabs(dy), adz = std::fabs(dz);
+  if (t.plane) {
+    const double tx = t.nx * dx, ty = t.ny * dy, tz = t.nz * dz;
+    const double s = (tx + ty) + tz;
+    const double perm = (std::fabs(tx) + std::fabs(ty)) + std::fabs(tz);
+    return {s, kPlaneSideErr * perm + 0x1p-1071};
+  }
+  const double det = (dx * t.nx + dy * t.ny) + dz * t.nz;
+  const double perm = (adx * t.mx + ady * t.my) + adz * t.mz;
+  const double tiny = ((adx + ady) + adz) * 0x1p-1073 + 0x1p-1072;
+  return {det, kOrientErr * perm + tiny};
+}
+
+// D = L2(A) L3(B) - L2(B) L3(A) from four side values l with absolute bounds b:
+//   |D - fl(p - q)| <= |l2a| b3b + |l3b| b2a + b2a b3b + |l2b| b3a + |l3a| b2b + b2b b3a
+//                      + u|p| + u|q| + u(|p| + |q|) + 2 * 2^-1075 (eta of p, q),
+// p = fl(l2a l3b), q = fl(l2b l3a). The bound is a sum of 8 non-negative terms computed with at
+// most 8 roundings each, so the computed sum S satisfies exact <= S (1 + 8u + 32u^2); it is
+// multiplied by (1 + 16u) (one more rounding) and 2^-1070 covers the eta of p, q and of the six
+// bound products. 1 + 16u = 1 + 2^-49 is exact.
+inline constexpr double kCombineSlack = 1.0 + 16.0 * kU;
+
+inline TriageValue Combine(const TriageValue& l2a, const TriageValue& l3b, const TriageValue& l2b,
+                           const TriageValue& l3a) {
+  const double p = l2a.value * l3b.value;
+  const double q = l2b.value * l3a.value;
+  const double d = p - q;
+  const double s = ((std::fabs(l2a.value) * l3b.bound + std::fabs(l3b.value) * l2a.bound) +
+                    l2a.bound * l3b.bound) +
+                   ((std::fabs(l2b.value) * l3a.bound + std::fabs(l3a.value) * l2b.bound) +
+                    l2b.bound * l3a.bound) +
+                   (2.0 * kU) * (std::fabs(p) + std::fabs(q));
+  return {d, s * kCombineSlack + 0x1p-1070};
+}
+
+// Puts an edge circle first: det(n1, n2, n3) = sign * det(e, o2, o3) with e an edge circle.
+// Returns false when all three circles are planes.
+inline bool EdgeFirst(const GreatCircle& c1, const GreatCircle& c2, const GreatCircle& c3,
+                      const GreatCircle*& e, const GreatCircle*& o2, const GreatCircle*& o3,
+                      int& sign) {
+  if (!c1.is_plane()) {
+    e = &c1, o2 = &c2, o3 = &c3, sign = 1;
+  } else if (!c2.is_plane()) {
+    e = &c2, o2 = &c1, o3 = &c3, sign = -1;  // det(n2, n1, n3) = -det(n1, n2, n3)
+  } else if (!c3.is_plane()) {
+    e = &c3, o2 = &c1, o3 = &c2, sign = 1;  // det(n3, n1, n2) = det(n1, n2, n3)
+  } else {
+    return false;
+  }
+  return true;
+}
+
+inline TriageValue ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                                const GreatCircle& c3) {
+  const GreatCircle *e, *o2, *o3;
+  int sign;
+  if (!EdgeFirst(c1, c2, c3, e, o2, o3, sign)) {
+    // Three planes: det(n1, n2, n3) is Orient with x = 0 (the differences n - 0 are exact).
+    return Orient(Vec3(0.0), c1.n(), c2.n(), c3.n());
+  }
+  const double ax = e->a().x - x.x, ay = e->a().y - x.y, az = e->a().z - x.z;
+  const double bx = e->b().x - x.x, by = e->b().y - x.y, bz = e->b().z - x.z;
+  const CircleTerms t2 = Terms(x, *o2), t3 = Terms(x, *o3);
+  const TriageValue l2a = Side(t2, ax, ay, az), l3b = Side(t3, bx, by, bz);
+  const TriageValue l2b = Side(t2, bx, by, bz), l3a = Side(t3, ax, ay, az);
+  TriageValue r = Combine(l2a, l3b, l2b, l3a);
+  if (sign < 0) r.value = -r.value;
+  return r;
+}
+
+}  // namespace nusselt::robust::internal::triage

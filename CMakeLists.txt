@@ -30,6 +30,7 @@ if(NUSSELT_BUILD_TESTS)
 endif()
 
 add_subdirectory(robust)
+add_subdirectory(hemisphere)
 
 # verify/ and bench/ need CGAL (and MPFR / Benchmark); they are optional so the core never needs them.
 if(NOT NUSSELT_BUILD_VERIFY STREQUAL "OFF" OR NOT NUSSELT_BUILD_BENCH STREQUAL "OFF")

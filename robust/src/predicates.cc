@@ -166,6 +166,10 @@ Decided ImplicitSideExact(const Vec3& x, const GreatCircle& c1, const GreatCircl
 
 // ---- Public predicates ----
 
+namespace internal {
+inline Sign SignOfCertain(double v) { return static_cast<Sign>(int{v > 0.0} - int{v < 0.0}); }
+}  // namespace internal
+
 namespace {
 // The slow paths are kept out of line so that the triage stays small enough to inline.
 [[gnu::noinline]] Sign OrientSlow(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -185,26 +189,22 @@ namespace {
 
 Sign Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
   const internal::TriageValue t = internal::triage::Orient(x, a, b, c);
-  if (t.value > t.bound) {
+  // One well-predicted branch; the sign itself is computed without a branch (random signs would
+  // otherwise cost a misprediction per call).
+  if (std::fabs(t.value) > t.bound) [[likely]] {
     ++internal::tls_stats.orient.triage;
-    return Sign::Positive;
-  }
-  if (-t.value > t.bound) {
-    ++internal::tls_stats.orient.triage;
-    return Sign::Negative;
+    return internal::SignOfCertain(t.value);
   }
   return OrientSlow(x, a, b, c);
 }
 
 Sign PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v) {
   const internal::TriageValue t = internal::triage::PlaneSide(x, n, v);
-  if (t.value > t.bound) {
+  // One well-predicted branch; the sign itself is computed without a branch (random signs would
+  // otherwise cost a misprediction per call).
+  if (std::fabs(t.value) > t.bound) [[likely]] {
     ++internal::tls_stats.plane_side.triage;
-    return Sign::Positive;
-  }
-  if (-t.value > t.bound) {
-    ++internal::tls_stats.plane_side.triage;
-    return Sign::Negative;
+    return internal::SignOfCertain(t.value);
   }
   return PlaneSideSlow(x, n, v);
 }

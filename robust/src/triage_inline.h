@@ -29,9 +29,11 @@ inline constexpr double kU = 0x1p-53;
 // Together |exact - det| <= (8u + 18u^2)(1 + 5u + 16u^2) Pc <= (8u + 59u^2) Pc; two more
 // roundings while forming the bound (one product, one sum) ask for (8 + 80u) u.
 // (d) Underflow: the products p may carry eta each, multiplied by |d_i| later, and each t may
-//     carry eta: at most (|d.x| + |d.y| + |d.z|) 2^-1074 (1 + 5u) + 3 * 2^-1075 in total, covered
-//     by (|d.x| + |d.y| + |d.z|) 2^-1073 + 2^-1072 (factor 2 of slack also absorbs the eta lost in
-//     Pc and in forming this term).
+//     carry eta: at most (|d.x| + |d.y| + |d.z|) 2^-1074 (1 + 5u) + 3 * 2^-1075 in total. The
+//     bound adds (|d.x| + |d.y| + |d.z|) 2^-960 + 2^-1020, far more than that (the slack also
+//     absorbs the eta lost in Pc); the exponents are chosen so that this term is a normal number
+//     unless all differences are below 2^-60: subnormal operands cost ~100 cycles on x86, and the
+//     larger term only makes values below ~1e-289 uncertain, which then go to the exact stage.
 // Valid for all finite inputs as long as nothing overflows; on overflow or non-finite input Pc
 // is +inf or NaN (every input coordinate enters Pc through a product), so the triage is never
 // certain. Constant 8 + 80u = 8 + 5 * 2^-49 is exactly representable.
@@ -49,7 +51,7 @@ inline TriageValue Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec
   const double perm =
       (adx * (std::fabs(p1) + std::fabs(p2)) + ady * (std::fabs(p3) + std::fabs(p4))) +
       adz * (std::fabs(p5) + std::fabs(p6));
-  const double tiny = ((adx + ady) + adz) * 0x1p-1073 + 0x1p-1072;
+  const double tiny = ((adx + ady) + adz) * 0x1p-960 + 0x1p-1020;
   return {det, kOrientErr * perm + tiny};
 }
 
@@ -59,7 +61,8 @@ inline TriageValue Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec
 // ((1+u)^3 - 1) P <= (3u + 4u^2) P. Pc has at most 3 roundings per term: P <= Pc (1 + 3u + 7u^2).
 // Total (4u + 5u^2)(1 + 3u + 7u^2) Pc <= (4u + 18u^2) Pc; with two roundings forming the bound,
 // (4 + 32u) u. Underflow: three products with eta each, 3 * 2^-1075 (and the eta lost in Pc) are
-// covered by 2^-1071. Non-finite input makes Pc +inf or NaN. 4 + 32u = 4 + 2^-48 is exact.
+// covered by 2^-1020 (normal, see (d) above). Non-finite input makes Pc +inf or NaN. 4 + 32u = 4 +
+// 2^-48 is exact.
 inline constexpr double kPlaneSideErr = (4.0 + 32.0 * kU) * kU;
 
 inline TriageValue PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v) {
@@ -67,7 +70,7 @@ inline TriageValue PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v) {
   const double tx = n.x * dx, ty = n.y * dy, tz = n.z * dz;
   const double s = (tx + ty) + tz;
   const double perm = (std::fabs(tx) + std::fabs(ty)) + std::fabs(tz);
-  return {s, kPlaneSideErr * perm + 0x1p-1071};
+  return {s, kPlaneSideErr * perm + 0x1p-1020};
 }
 
 inline std::optional<Sign> Certain(const TriageValue& t) {
@@ -118,11 +121,11 @@ inline TriageValue Side(const CircleTerms& t, double dx, double dy, double dz) {
     const double tx = t.nx * dx, ty = t.ny * dy, tz = t.nz * dz;
     const double s = (tx + ty) + tz;
     const double perm = (std::fabs(tx) + std::fabs(ty)) + std::fabs(tz);
-    return {s, kPlaneSideErr * perm + 0x1p-1071};
+    return {s, kPlaneSideErr * perm + 0x1p-1020};
   }
   const double det = (dx * t.nx + dy * t.ny) + dz * t.nz;
   const double perm = (adx * t.mx + ady * t.my) + adz * t.mz;
-  const double tiny = ((adx + ady) + adz) * 0x1p-1073 + 0x1p-1072;
+  const double tiny = ((adx + ady) + adz) * 0x1p-960 + 0x1p-1020;
   return {det, kOrientErr * perm + tiny};
 }
 
@@ -131,7 +134,7 @@ inline TriageValue Side(const CircleTerms& t, double dx, double dy, double dz) {
 //                      + u|p| + u|q| + u(|p| + |q|) + 2 * 2^-1075 (eta of p, q),
 // p = fl(l2a l3b), q = fl(l2b l3a). The bound is a sum of 8 non-negative terms computed with at
 // most 8 roundings each, so the computed sum S satisfies exact <= S (1 + 8u + 32u^2); it is
-// multiplied by (1 + 16u) (one more rounding) and 2^-1070 covers the eta of p, q and of the six
+// multiplied by (1 + 16u) (one more rounding) and 2^-1020 covers the eta of p, q and of the six
 // bound products. 1 + 16u = 1 + 2^-49 is exact.
 inline constexpr double kCombineSlack = 1.0 + 16.0 * kU;
 
@@ -145,7 +148,7 @@ inline TriageValue Combine(const TriageValue& l2a, const TriageValue& l3b, const
                    ((std::fabs(l2b.value) * l3a.bound + std::fabs(l3a.value) * l2b.bound) +
                     l2b.bound * l3a.bound) +
                    (2.0 * kU) * (std::fabs(p) + std::fabs(q));
-  return {d, s * kCombineSlack + 0x1p-1070};
+  return {d, s * kCombineSlack + 0x1p-1020};
 }
 
 // Puts an edge circle first: det(n1, n2, n3) = sign * det(e, o2, o3) with e an edge circle.

@@ -30,6 +30,9 @@ inline void Count(StageCounts& c, Stage s) {
     case Stage::kShortcut:
       ++c.shortcut;
       break;
+    case Stage::kRefine:
+      ++c.refine;
+      break;
     case Stage::kExpansion:
       ++c.expansion;
       break;
@@ -124,6 +127,7 @@ Decided OrientExact(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) 
   if (a == b || a == c || b == c || a == x || b == x || c == x)
     return {Sign::Zero, Stage::kShortcut};
   if (OrientExpansionSafe(x, a, b, c)) {
+    if (const auto s = OrientRefine(x, a, b, c)) return {*s, Stage::kRefine};
     if (const auto s = OrientExpansion(x, a, b, c)) return {*s, Stage::kExpansion};
   }
   return {OrientGmp(x, a, b, c), Stage::kGmp};
@@ -157,6 +161,7 @@ Decided ImplicitSideExact(const Vec3& x, const GreatCircle& c1, const GreatCircl
     if (p == Sign::Zero || p != q) return {s * (-q), Stage::kShortcut};
   }
   if (ImplicitSideExpansionSafe(x, c1, c2, c3)) {
+    if (const auto s = ImplicitSideRefine(x, c1, c2, c3)) return {*s, Stage::kRefine};
     if (const auto s = ImplicitSideExpansion(x, c1, c2, c3)) return {*s, Stage::kExpansion};
   }
   return {ImplicitSideGmp(x, c1, c2, c3), Stage::kGmp};

@@ -15,7 +15,7 @@
 namespace nusselt::robust::internal {
 
 // Which stage decided a sign (mirrors the fields of StageCounts).
-enum class Stage { kTriage, kShortcut, kExpansion, kGmp };
+enum class Stage { kTriage, kShortcut, kRefine, kExpansion, kGmp };
 
 struct Decided {
   Sign sign;
@@ -53,6 +53,11 @@ bool OrientExpansionSafe(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3
 bool PlaneSideExpansionSafe(const Vec3& x, const Vec3& n, const Vec3& v);
 bool ImplicitSideExpansionSafe(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
                                const GreatCircle& c3);
+// Refine stage: double-word evaluation with error bound 2^-100 times the permanent (refine.cc);
+// precondition: the matching *ExpansionSafe() holds. Certain sign or nullopt, never Zero.
+std::optional<Sign> OrientRefine(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c);
+std::optional<Sign> ImplicitSideRefine(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                                       const GreatCircle& c3);
 // Expansion arithmetic; precondition: the matching *ExpansionSafe() holds. Returns nullopt only
 // when an intermediate expansion would exceed its fixed capacity (the caller then uses GMP).
 std::optional<Sign> OrientExpansion(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c);

@@ -54,6 +54,7 @@ TEST(OrientStages, TriageBoundHoldsAndIsTight) {
 
 TEST(OrientStages, ExpansionAndGmpAgreeWithRationals) {
   Rng rng(12);
+  int refined = 0;
   for (int i = 0; i < 20000; ++i) {
     OrientInput in = NearCoplanar(rng, i % 5, std::ldexp(1.0, rng.Int(-200, 200)));
     if (i % 7 == 0) in.c = in.a + (in.b - in.a) * 0.5;  // exactly coplanar often
@@ -62,8 +63,14 @@ TEST(OrientStages, ExpansionAndGmpAgreeWithRationals) {
     ASSERT_EQ(OrientExact(in.x, in.a, in.b, in.c).sign, ref) << i;
     if (OrientExpansionSafe(in.x, in.a, in.b, in.c)) {
       ASSERT_EQ(OrientExpansion(in.x, in.a, in.b, in.c), ref) << i;
+      if (const auto r = OrientRefine(in.x, in.a, in.b, in.c)) {
+        ASSERT_NE(*r, Sign::Zero);
+        ASSERT_EQ(*r, ref) << i;
+        ++refined;
+      }
     }
   }
+  EXPECT_GT(refined, 10000);  // the refine stage really decides nearly degenerate inputs
 }
 
 TEST(PlaneSideStages, TriageBoundAndExactStages) {
@@ -132,7 +139,7 @@ TEST(ImplicitSideStages, TriageBoundHoldsAndIsTight) {
 
 TEST(ImplicitSideStages, ExactSubStagesAgreeWithRationals) {
   Rng rng(15);
-  int expansion_used = 0;
+  int expansion_used = 0, refined = 0;
   for (int i = 0; i < 5000; ++i) {
     const ImplicitInput in = NearConcurrent(rng, std::ldexp(1.0, rng.Int(-100, 100)));
     const Sign ref = testing::SignOfQ(testing::ImplicitSideValue(in.x, in.c1, in.c2, in.c3));
@@ -143,9 +150,15 @@ TEST(ImplicitSideStages, ExactSubStagesAgreeWithRationals) {
       ASSERT_TRUE(s.has_value());
       ASSERT_EQ(*s, ref) << i;
       ++expansion_used;
+      if (const auto r = ImplicitSideRefine(in.x, in.c1, in.c2, in.c3)) {
+        ASSERT_NE(*r, Sign::Zero);
+        ASSERT_EQ(*r, ref) << i;
+        ++refined;
+      }
     }
   }
   EXPECT_GT(expansion_used, 1000);
+  EXPECT_GT(refined, 1000);
 }
 
 TEST(Stages, TriageIsNeverCertainOnOverflow) {

@@ -8,9 +8,12 @@
 //      answers only when the sign is certain;
 //   2. combinatorial shortcuts for exact zeros that meshes produce all the time (shared
 //      endpoints, a vertex that is an endpoint of an edge, a repeated circle);
-//   3. an exact stage: floating-point expansion arithmetic (error-free sums and products) when
+//   3. for Orient and ImplicitSide, a refine stage: the same polynomial in double-word
+//      arithmetic with exact differences and an error bound of ~64 u^2 times the permanent
+//      (u = 2^-53), which decides nearly degenerate inputs without exact arithmetic;
+//   4. an exact stage: floating-point expansion arithmetic (error-free sums and products) when
 //      every input lies in a range where no intermediate can underflow or overflow;
-//   4. otherwise GMP integer arithmetic on the inputs scaled by a common power of two.
+//   5. otherwise GMP integer arithmetic on the inputs scaled by a common power of two.
 //
 // The answer never depends on which stage produced it. Counters of how many calls each stage
 // resolved are in <nusselt/robust/stats.h>.

@@ -13,13 +13,15 @@ namespace nusselt::robust {
 struct StageCounts {
   std::uint64_t triage = 0;     // double evaluation with error bound was certain
   std::uint64_t shortcut = 0;   // combinatorial exact zero or decided by exact signs of sub-terms
+  std::uint64_t refine = 0;     // double-word evaluation with error bound was certain
   std::uint64_t expansion = 0;  // exact floating-point expansion arithmetic
   std::uint64_t gmp = 0;        // GMP integers (inputs outside the expansion-safe range)
 
-  std::uint64_t total() const { return triage + shortcut + expansion + gmp; }
+  std::uint64_t total() const { return triage + shortcut + refine + expansion + gmp; }
   StageCounts& operator+=(const StageCounts& o) {
     triage += o.triage;
     shortcut += o.shortcut;
+    refine += o.refine;
     expansion += o.expansion;
     gmp += o.gmp;
     return *this;

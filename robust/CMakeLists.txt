@@ -4,6 +4,7 @@ add_library(nusselt_robust
   src/predicates.cc
   src/triage.cc
   src/refine.cc
+  src/constructions.cc
   src/exact_expansion.cc
   src/exact_gmp.cc)
 add_library(nusselt::robust ALIAS nusselt_robust)

@@ -2,7 +2,9 @@
 // per-thread stage counters.
 #include "nusselt/robust/predicates.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -74,6 +76,57 @@ void RequireFinite(const char* predicate, const char* name, const GreatCircle& c
 
 inline bool IsZero(const Vec3& v) { return v.x == 0.0 && v.y == 0.0 && v.z == 0.0; }
 
+// ---- Grid certificate for exact zeros ----
+//
+// If every input is an integer multiple of 2^g, a polynomial that is homogeneous of total degree k
+// in the inputs takes values that are multiples of 2^(k g). When the triage is uncertain, the
+// exact value lies within |value| + bound of zero; if that is below 2^(k g), it is exactly zero.
+// Meshes on a grid (integer or dyadic coordinates, common in modelled scenes and in our Z class)
+// give exact zeros constantly, and this decides them in a few nanoseconds.
+class Grid {
+ public:
+  void Note(double v) {
+    if (v == 0.0) return;
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(v);
+    const int e = static_cast<int>((bits >> 52) & 0x7ff);
+    std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
+    int low;
+    if (e == 0) {
+      low = std::countr_zero(m) - 1074;  // subnormal: m 2^-1074
+    } else {
+      m |= std::uint64_t{1} << 52;
+      low = std::countr_zero(m) + e - 1075;  // (2^52 + m) 2^(e - 1075)
+    }
+    if (low < g_) g_ = low;
+  }
+  void Note(const Vec3& v) {
+    Note(v.x);
+    Note(v.y);
+    Note(v.z);
+  }
+  void Note(const GreatCircle& c) {
+    if (c.is_plane()) {
+      Note(c.n());
+    } else {
+      Note(c.a());
+      Note(c.b());
+    }
+  }
+  // True when the exact value of a degree-k polynomial with this triage is certainly zero.
+  bool CertifiesZero(const TriageValue& t, int degree) const {
+    if (g_ == kNone) return true;                      // all inputs zero
+    const double grid = std::ldexp(1.0, degree * g_);  // 0 on underflow: never certifies
+    // fl(|v| + b) (1 + 4u) rounds to above |v| + b.
+    return (std::fabs(t.value) + t.bound) * (1.0 + 0x1p-51) < grid;
+  }
+
+ private:
+  static constexpr int kNone = 1 << 20;
+  int g_ = kNone;
+};
+
+inline int CircleDegree(const GreatCircle& c) { return c.is_plane() ? 1 : 2; }
+
 // ---- Chains without counting (used inside other predicates) ----
 
 Decided OrientChain(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -126,6 +179,9 @@ Decided OrientExact(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) 
   // produce these constantly (shared endpoints, a vertex of the edge itself).
   if (a == b || a == c || b == c || a == x || b == x || c == x)
     return {Sign::Zero, Stage::kShortcut};
+  Grid grid;
+  grid.Note(x), grid.Note(a), grid.Note(b), grid.Note(c);
+  if (grid.CertifiesZero(triage::Orient(x, a, b, c), 3)) return {Sign::Zero, Stage::kShortcut};
   if (OrientExpansionSafe(x, a, b, c)) {
     if (const auto s = OrientRefine(x, a, b, c)) return {*s, Stage::kRefine};
     if (const auto s = OrientExpansion(x, a, b, c)) return {*s, Stage::kExpansion};
@@ -135,6 +191,9 @@ Decided OrientExact(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) 
 
 Decided PlaneSideExact(const Vec3& x, const Vec3& n, const Vec3& v) {
   if (v == x || IsZero(n)) return {Sign::Zero, Stage::kShortcut};
+  Grid grid;
+  grid.Note(x), grid.Note(n), grid.Note(v);
+  if (grid.CertifiesZero(triage::PlaneSide(x, n, v), 2)) return {Sign::Zero, Stage::kShortcut};
   if (PlaneSideExpansionSafe(x, n, v)) {
     if (const auto s = PlaneSideExpansion(x, n, v)) return {*s, Stage::kExpansion};
   }
@@ -146,6 +205,12 @@ Decided ImplicitSideExact(const Vec3& x, const GreatCircle& c1, const GreatCircl
   // A repeated or degenerate circle gives two dependent rows or a zero row.
   if (SameCircle(c1, c2) || SameCircle(c1, c3) || SameCircle(c2, c3) ||
       ObviouslyDegenerate(x, c1) || ObviouslyDegenerate(x, c2) || ObviouslyDegenerate(x, c3)) {
+    return {Sign::Zero, Stage::kShortcut};
+  }
+  Grid grid;
+  grid.Note(x), grid.Note(c1), grid.Note(c2), grid.Note(c3);
+  if (grid.CertifiesZero(triage::ImplicitSide(x, c1, c2, c3),
+                         CircleDegree(c1) + CircleDegree(c2) + CircleDegree(c3))) {
     return {Sign::Zero, Stage::kShortcut};
   }
   const GreatCircle *e, *o2, *o3;
@@ -190,6 +255,12 @@ namespace {
   internal::Count(internal::tls_stats.plane_side, d.stage);
   return d.sign;
 }
+[[gnu::noinline]] Sign ImplicitSideSlow(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                                        const GreatCircle& c3) {
+  const internal::Decided d = internal::ImplicitSideChain(x, c1, c2, c3);
+  internal::Count(internal::tls_stats.implicit_side, d.stage);
+  return d.sign;
+}
 }  // namespace
 
 Sign Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -220,9 +291,12 @@ Sign CircleSide(const Vec3& x, const GreatCircle& c, const Vec3& v) {
 
 Sign ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
                   const GreatCircle& c3) {
-  const internal::Decided d = internal::ImplicitSideChain(x, c1, c2, c3);
-  internal::Count(internal::tls_stats.implicit_side, d.stage);
-  return d.sign;
+  const internal::TriageValue t = internal::triage::ImplicitSide(x, c1, c2, c3);
+  if (std::fabs(t.value) > t.bound) [[likely]] {
+    ++internal::tls_stats.implicit_side.triage;
+    return internal::SignOfCertain(t.value);
+  }
+  return ImplicitSideSlow(x, c1, c2, c3);
 }
 
 Sign CompareAlongArc(const Vec3& x, const Vec3& a, const Vec3& b, const GreatCircle& d1,

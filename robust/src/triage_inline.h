@@ -82,29 +82,26 @@ inline std::optional<Sign> Certain(const TriageValue& t) {
 
 // ---- ImplicitSide ----
 //
-// A side value L(v) = n_c . (v - x) of a circle c, for v - x already rounded into (ax, ay, az):
-// for an edge circle it is the Orient evaluation above with d = fl(v - x) and (e, f) the
-// circle's endpoints minus x; for a plane it is the PlaneSide evaluation. Both bounds are
-// absolute error bounds on L.
+// A side value L(v) = n_c . (v - x) of a circle c, for v - x already rounded into d: for an edge
+// circle the normal is the rounded cross product n = e x f of the rounded differences of its
+// endpoints (e, f), for a plane it is the plane's normal; L is evaluated as
+// (d.x n.x + d.y n.y) + d.z n.z and its permanent as (|d.x| m.x + |d.y| m.y) + |d.z| m.z, where
+// m holds |e_y f_z| + |e_z f_y| (etc.) for an edge and |n| for a plane.
 struct CircleTerms {
-  bool plane;
-  // edge: the rounded cross product n = e x f and |e_y f_z| + |e_z f_y| (etc.) per component;
-  // plane: the normal and its absolute values.
   double nx, ny, nz, mx, my, mz;
 };
 
 inline CircleTerms Terms(const Vec3& x, const GreatCircle& c) {
   if (c.is_plane()) {
     const Vec3& n = c.n();
-    return {true, n.x, n.y, n.z, std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
+    return {n.x, n.y, n.z, std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
   }
   const double ex = c.a().x - x.x, ey = c.a().y - x.y, ez = c.a().z - x.z;
   const double fx = c.b().x - x.x, fy = c.b().y - x.y, fz = c.b().z - x.z;
   const double p1 = ey * fz, p2 = ez * fy;
   const double p3 = ez * fx, p4 = ex * fz;
   const double p5 = ex * fy, p6 = ey * fx;
-  return {false,
-          p1 - p2,
+  return {p1 - p2,
           p3 - p4,
           p5 - p6,
           std::fabs(p1) + std::fabs(p2),
@@ -112,44 +109,22 @@ inline CircleTerms Terms(const Vec3& x, const GreatCircle& c) {
           std::fabs(p5) + std::fabs(p6)};
 }
 
-// L for the rounded difference (dx, dy, dz). Edge: det(e, f, d) = d . (e x f), the same
-// operations as Orient(x, e, f, d) in the same order, so kOrientErr applies; plane: n . d with
-// the PlaneSide operations, so kPlaneSideErr applies.
-inline TriageValue Side(const CircleTerms& t, double dx, double dy, double dz) {
-  const double adx = std::fabs(dx), ady = std::fabs(dy), adz = std::fabs(dz);
-  if (t.plane) {
-    const double tx = t.nx * dx, ty = t.ny * dy, tz = t.nz * dz;
-    const double s = (tx + ty) + tz;
-    const double perm = (std::fabs(tx) + std::fabs(ty)) + std::fabs(tz);
-    return {s, kPlaneSideErr * perm + 0x1p-1020};
-  }
-  const double det = (dx * t.nx + dy * t.ny) + dz * t.nz;
-  const double perm = (adx * t.mx + ady * t.my) + adz * t.mz;
-  const double tiny = ((adx + ady) + adz) * 0x1p-960 + 0x1p-1020;
-  return {det, kOrientErr * perm + tiny};
-}
-
-// D = L2(A) L3(B) - L2(B) L3(A) from four side values l with absolute bounds b:
-//   |D - fl(p - q)| <= |l2a| b3b + |l3b| b2a + b2a b3b + |l2b| b3a + |l3a| b2b + b2b b3a
-//                      + u|p| + u|q| + u(|p| + |q|) + 2 * 2^-1075 (eta of p, q),
-// p = fl(l2a l3b), q = fl(l2b l3a). The bound is a sum of 8 non-negative terms computed with at
-// most 8 roundings each, so the computed sum S satisfies exact <= S (1 + 8u + 32u^2); it is
-// multiplied by (1 + 16u) (one more rounding) and 2^-1020 covers the eta of p, q and of the six
-// bound products. 1 + 16u = 1 + 2^-49 is exact.
-inline constexpr double kCombineSlack = 1.0 + 16.0 * kU;
-
-inline TriageValue Combine(const TriageValue& l2a, const TriageValue& l3b, const TriageValue& l2b,
-                           const TriageValue& l3a) {
-  const double p = l2a.value * l3b.value;
-  const double q = l2b.value * l3a.value;
-  const double d = p - q;
-  const double s = ((std::fabs(l2a.value) * l3b.bound + std::fabs(l3b.value) * l2a.bound) +
-                    l2a.bound * l3b.bound) +
-                   ((std::fabs(l2b.value) * l3a.bound + std::fabs(l3a.value) * l2b.bound) +
-                    l2b.bound * l3a.bound) +
-                   (2.0 * kU) * (std::fabs(p) + std::fabs(q));
-  return {d, s * kCombineSlack + 0x1p-1020};
-}
+// D = L2(A) L3(B) - L2(B) L3(A), evaluated as fl(fl(l2a l3b) - fl(l2b l3a)).
+//
+// Every monomial of D is a product of six differences (A_i, e_j, f_k, B_i', e'_j', f'_k'), each
+// rounded once, and passes through at most 5 operations inside each of its two side values
+// (product, difference, product, two sums), the product of the two side values and the final
+// difference: 6 + 5 + 5 + 1 + 1 = 18 roundings, so |D - fl(D)| <= gamma_18 P with P the sum of
+// the absolute values of the monomials in the exact differences (forward error analysis of a
+// fixed evaluation, e.g. Higham, "Accuracy and Stability of Numerical Algorithms", 3.1).
+// P <= Pc (1 - u)^-13 for Pc = p2a p3b + p2b p3a computed from the rounded differences (six
+// factor roundings, seven roundings in forming Pc), so gamma_18 (1 - u)^-13 <= 18u + 560u^2;
+// with two roundings forming the bound, (18 + 1024u) u. 18 + 1024u = 18 + 2^-43 is exact.
+// Underflow: each side value carries at most the eta terms bounded for Orient (d), below
+// tA = (|A.x| + |A.y| + |A.z|) 2^-960 + 2^-1020 (tB likewise); multiplied by the other side value
+// (at most its permanent) and added to the eta of the two final products, they are covered by
+// 2 (tA (p3b + p2b) + tB (p2a + p3a) + tA tB) + 2^-1020.
+inline constexpr double kImplicitSideErr = (18.0 + 1024.0 * kU) * kU;
 
 // Puts an edge circle first: det(n1, n2, n3) = sign * det(e, o2, o3) with e an edge circle.
 // Returns false when all three circles are planes.
@@ -178,12 +153,23 @@ inline TriageValue ImplicitSide(const Vec3& x, const GreatCircle& c1, const Grea
   }
   const double ax = e->a().x - x.x, ay = e->a().y - x.y, az = e->a().z - x.z;
   const double bx = e->b().x - x.x, by = e->b().y - x.y, bz = e->b().z - x.z;
+  const double aax = std::fabs(ax), aay = std::fabs(ay), aaz = std::fabs(az);
+  const double abx = std::fabs(bx), aby = std::fabs(by), abz = std::fabs(bz);
   const CircleTerms t2 = Terms(x, *o2), t3 = Terms(x, *o3);
-  const TriageValue l2a = Side(t2, ax, ay, az), l3b = Side(t3, bx, by, bz);
-  const TriageValue l2b = Side(t2, bx, by, bz), l3a = Side(t3, ax, ay, az);
-  TriageValue r = Combine(l2a, l3b, l2b, l3a);
-  if (sign < 0) r.value = -r.value;
-  return r;
+  const double l2a = (ax * t2.nx + ay * t2.ny) + az * t2.nz;
+  const double l3b = (bx * t3.nx + by * t3.ny) + bz * t3.nz;
+  const double l2b = (bx * t2.nx + by * t2.ny) + bz * t2.nz;
+  const double l3a = (ax * t3.nx + ay * t3.ny) + az * t3.nz;
+  const double p2a = (aax * t2.mx + aay * t2.my) + aaz * t2.mz;
+  const double p3b = (abx * t3.mx + aby * t3.my) + abz * t3.mz;
+  const double p2b = (abx * t2.mx + aby * t2.my) + abz * t2.mz;
+  const double p3a = (aax * t3.mx + aay * t3.my) + aaz * t3.mz;
+  const double d = l2a * l3b - l2b * l3a;
+  const double perm = p2a * p3b + p2b * p3a;
+  const double ta = ((aax + aay) + aaz) * 0x1p-960 + 0x1p-1020;
+  const double tb = ((abx + aby) + abz) * 0x1p-960 + 0x1p-1020;
+  const double tiny = 2.0 * ((ta * (p3b + p2b) + tb * (p2a + p3a)) + ta * tb) + 0x1p-1020;
+  return {sign < 0 ? -d : d, kImplicitSideErr * perm + tiny};
 }
 
 }  // namespace nusselt::robust::internal::triage

@@ -1,0 +1,116 @@
+// hemisphere/src/convex_polygon.cc
+#include "nusselt/hemisphere/convex_polygon.h"
+
+#include <cmath>
+
+#include "nusselt/robust/constructions.h"
+
+namespace nusselt::hemisphere {
+
+GreatCircle Reversed(const GreatCircle& c) {
+  return c.is_plane() ? GreatCircle::Plane(-c.n()) : GreatCircle::Edge(c.b(), c.a());
+}
+
+Sign SphericalVertex::SideOf(const Vec3& x, const GreatCircle& c) const {
+  if (is_explicit) return robust::CircleSide(x, c, p);
+  const Sign s = robust::ImplicitSide(x, c1, c2, c);
+  return sign < 0 ? -s : s;
+}
+
+Vec3 SphericalVertex::Direction(const Vec3& x) const {
+  if (is_explicit) return p - x;
+  Vec3 d = robust::ImplicitDirection(x, c1, c2);
+  if (sign < 0) d = -d;
+  // Scale by a power of two (exactly) to the length scale of the circle's defining points, so
+  // that the fragment's directions have comparable lengths (form_factor.h, kappa).
+  const GreatCircle& c = c1.is_plane() ? c2 : c1;
+  if (c.is_plane()) return d;
+  const Vec3 r = c.a() - x;
+  const double rm = std::fmax(std::fabs(r.x), std::fmax(std::fabs(r.y), std::fabs(r.z)));
+  const double dm = std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z)));
+  if (rm == 0.0 || dm == 0.0 || !std::isfinite(dm)) return d;
+  int er, ed;
+  std::frexp(rm, &er);
+  std::frexp(dm, &ed);
+  return Vec3(std::ldexp(d.x, er - ed), std::ldexp(d.y, er - ed), std::ldexp(d.z, er - ed));
+}
+
+std::vector<Vec3> ConvexPolygon::Directions(const Vec3& x) const {
+  std::vector<Vec3> out;
+  out.reserve(vertices.size());
+  for (const SphericalVertex& v : vertices) out.push_back(v.Direction(x));
+  return out;
+}
+
+Placement Classify(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c,
+                   std::vector<Sign>* sides) {
+  bool pos = false, neg = false;
+  if (sides) sides->resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Sign s = p.vertices[i].SideOf(x, c);
+    if (sides) (*sides)[i] = s;
+    pos |= s == Sign::Positive;
+    neg |= s == Sign::Negative;
+  }
+  if (pos && neg) return Placement::kBoth;
+  if (pos) return Placement::kPositive;
+  if (neg) return Placement::kNegative;
+  return Placement::kOn;
+}
+
+namespace {
+
+// One side of a split: keep vertices with side * keep >= 0, insert crossings.
+void KeepSide(const ConvexPolygon& p, const std::vector<Sign>& sides, const GreatCircle& c,
+              int keep, ConvexPolygon* out) {
+  out->vertices.clear();
+  out->edges.clear();
+  const GreatCircle along = keep > 0 ? c : Reversed(c);
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    const int si = robust::ToInt(sides[i]) * keep, sj = robust::ToInt(sides[j]) * keep;
+    const GreatCircle& e = p.edges[i];
+    if (si >= 0) {
+      out->vertices.push_back(p.vertices[i]);
+      // The edge from a kept vertex stays on e unless it leaves the kept side here.
+      out->edges.push_back(si == 0 && sj < 0 ? along : e);
+    }
+    if (si > 0 && sj < 0) {
+      // Leaving the kept side: the crossing (e leaves the positive side of `along`) is
+      // n_e x n_along; the boundary then follows `along`.
+      out->vertices.push_back(SphericalVertex::Implicit(e, along, 1));
+      out->edges.push_back(along);
+    } else if (si < 0 && sj > 0) {
+      // Entering: the crossing is -(n_e x n_along) = n_along x n_e; the boundary follows e.
+      out->vertices.push_back(SphericalVertex::Implicit(e, along, -1));
+      out->edges.push_back(e);
+    }
+  }
+}
+
+}  // namespace
+
+void Split(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c, ConvexPolygon* positive,
+           ConvexPolygon* negative) {
+  std::vector<Sign> sides;
+  const Placement where = Classify(x, p, c, &sides);
+  if (positive) *positive = ConvexPolygon{};
+  if (negative) *negative = ConvexPolygon{};
+  switch (where) {
+    case Placement::kPositive:
+      if (positive) *positive = p;
+      return;
+    case Placement::kNegative:
+      if (negative) *negative = p;
+      return;
+    case Placement::kOn:
+      return;
+    case Placement::kBoth:
+      break;
+  }
+  if (positive) KeepSide(p, sides, c, 1, positive);
+  if (negative) KeepSide(p, sides, c, -1, negative);
+}
+
+}  // namespace nusselt::hemisphere

@@ -1,0 +1,135 @@
+// hemisphere/src/polygon_bsp.cc
+#include "nusselt/hemisphere/polygon_bsp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace nusselt::hemisphere {
+namespace {
+
+using robust::Sign;
+
+// Exact: (b - a) x (c - a) != 0. Each component of the cross product is a 2D orientation of the
+// projection onto a coordinate plane, which is Orient of the projected points and the first one
+// lifted by 1 along the dropped axis (that offset is exact, so the determinant is the 2D one).
+bool NotCollinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 pa = a, pb = b, pc = c;
+    pa[axis] = pb[axis] = pc[axis] = 0.0;
+    Vec3 lifted = pa;
+    lifted[axis] = 1.0;
+    if (robust::Orient(pa, pb, pc, lifted) != Sign::Zero) return true;
+  }
+  return false;
+}
+
+// Index i such that v[0], v[i], v[i + 1] span the polygon's plane, or nullopt if none does.
+std::optional<std::size_t> PlaneTriple(const std::vector<Vec3>& v) {
+  for (std::size_t i = 1; i + 1 < v.size(); ++i) {
+    if (NotCollinear(v[0], v[i], v[i + 1])) return i;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
+  std::vector<int> ids;
+  for (ScenePolygon& p : polygons) {
+    if (p.vertices.size() < 3 || !PlaneTriple(p.vertices)) continue;
+    ids.push_back(static_cast<int>(pieces_.size()));
+    pieces_.push_back(std::move(p));
+  }
+  root_ = Build(std::move(ids));
+}
+
+int PolygonBsp::Build(std::vector<int> ids) {
+  if (ids.empty()) return -1;
+  // Splitter: the first polygon (input order keeps the build reproducible).
+  const ScenePolygon splitter = pieces_[ids[0]];
+  const std::size_t t = *PlaneTriple(splitter.vertices);
+  Node node;
+  node.p0 = splitter.vertices[0];
+  node.p1 = splitter.vertices[t];
+  node.p2 = splitter.vertices[t + 1];
+  node.coplanar.push_back(ids[0]);
+  std::vector<int> front, back;
+  for (std::size_t k = 1; k < ids.size(); ++k) {
+    const int id = ids[k];
+    const std::vector<Vec3> v = pieces_[id].vertices;  // copy: pieces_ may grow below
+    std::vector<Sign> s(v.size());
+    bool pos = false, neg = false;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      s[i] = robust::Orient(node.p0, node.p1, node.p2, v[i]);
+      pos |= s[i] == Sign::Positive;
+      neg |= s[i] == Sign::Negative;
+    }
+    if (!pos && !neg) {
+      node.coplanar.push_back(id);
+    } else if (!neg) {
+      front.push_back(id);
+    } else if (!pos) {
+      back.push_back(id);
+    } else {
+      // Split by the base plane; crossing points rounded once: p = a + t (b - a) with
+      // t = oa / (oa - ob) from the (double) orientation values of the endpoints.
+      ++splits_;
+      const auto value = [&](const Vec3& q) {
+        const Vec3 d1 = node.p1 - node.p0, d2 = node.p2 - node.p0, e = q - node.p0;
+        return (d1.y * d2.z - d1.z * d2.y) * e.x + (d1.z * d2.x - d1.x * d2.z) * e.y +
+               (d1.x * d2.y - d1.y * d2.x) * e.z;
+      };
+      std::vector<Vec3> pv, nv;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const std::size_t j = (i + 1) % v.size();
+        if (s[i] != Sign::Negative) pv.push_back(v[i]);
+        if (s[i] != Sign::Positive) nv.push_back(v[i]);
+        if ((s[i] == Sign::Positive && s[j] == Sign::Negative) ||
+            (s[i] == Sign::Negative && s[j] == Sign::Positive)) {
+          const double oa = value(v[i]), ob = value(v[j]);
+          double tt = oa / (oa - ob);
+          if (!(tt > 0.0)) tt = 0.0;  // the signs are exact; clamp rounded magnitudes
+          if (tt > 1.0) tt = 1.0;
+          const Vec3 q = v[i] + tt * (v[j] - v[i]);
+          pv.push_back(q);
+          nv.push_back(q);
+        }
+      }
+      const int pid = static_cast<int>(pieces_.size());
+      pieces_.push_back(ScenePolygon{pv, pieces_[id].id});
+      pieces_.push_back(ScenePolygon{nv, pieces_[id].id});
+      // Rounded crossing points may make a piece degenerate; such pieces are dropped.
+      if (PlaneTriple(pieces_[pid].vertices)) front.push_back(pid);
+      if (PlaneTriple(pieces_[pid + 1].vertices)) back.push_back(pid + 1);
+    }
+  }
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back(node);
+  const int f = Build(std::move(front));
+  const int b = Build(std::move(back));
+  nodes_[index].front = f;
+  nodes_[index].back = b;
+  return index;
+}
+
+void PolygonBsp::FrontToBack(const Vec3& x,
+                             const std::function<bool(const ScenePolygon&)>& visit) const {
+  Visit(root_, x, visit);
+}
+
+bool PolygonBsp::Visit(int index, const Vec3& x,
+                       const std::function<bool(const ScenePolygon&)>& visit) const {
+  if (index < 0) return true;
+  const Node& node = nodes_[index];
+  const Sign s = robust::Orient(node.p0, node.p1, node.p2, x);
+  const int near = s == Sign::Negative ? node.back : node.front;
+  const int far = s == Sign::Negative ? node.front : node.back;
+  if (!Visit(near, x, visit)) return false;
+  for (int id : node.coplanar) {
+    if (!visit(pieces_[id])) return false;
+  }
+  return Visit(far, x, visit);
+}
+
+}  // namespace nusselt::hemisphere

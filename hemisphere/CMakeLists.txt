@@ -21,11 +21,11 @@ install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(NUSSELT_BUILD_TESTS)
   # MPFR is a test-only dependency: the 256-bit reference evaluation of Lambert's formula.
-  pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
+  pkg_check_modules(NUSSELT_MPFR REQUIRED IMPORTED_TARGET mpfr)
   add_executable(nusselt_hemisphere_test
     test/form_factor_test.cc
     test/coverage_test.cc)
-  target_link_libraries(nusselt_hemisphere_test PRIVATE nusselt_hemisphere PkgConfig::MPFR GTest::gtest_main)
+  target_link_libraries(nusselt_hemisphere_test PRIVATE nusselt_hemisphere PkgConfig::NUSSELT_MPFR GTest::gtest_main)
   nusselt_target_options(nusselt_hemisphere_test)
   gtest_discover_tests(nusselt_hemisphere_test DISCOVERY_TIMEOUT 60)
 endif()

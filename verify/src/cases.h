@@ -32,8 +32,8 @@ using robust::Vec3;
 
 enum class InputClass { kRandom, kNearDegenerate, kExactDegenerate, kExtreme };
 inline constexpr InputClass kAllInputClasses[] = {InputClass::kRandom, InputClass::kNearDegenerate,
-                                                 InputClass::kExactDegenerate,
-                                                 InputClass::kExtreme};
+                                                  InputClass::kExactDegenerate,
+                                                  InputClass::kExtreme};
 
 // "R", "D", "Z", "X".
 const char* InputClassName(InputClass c);

@@ -1,0 +1,44 @@
+# verify/ — cross-checks of nusselt against independent exact evaluation (CGAL), case
+# generators, and the nusselt-verify tool. Built only when CGAL is found (see the top level).
+
+# Seeded case generators (cases.h). No CGAL: bench/ links this too.
+add_library(nusselt_verify_cases STATIC src/cases.cc)
+target_include_directories(nusselt_verify_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(nusselt_verify_cases PUBLIC nusselt::robust)
+nusselt_target_options(nusselt_verify_cases)
+
+# Exact reference evaluation in CGAL rationals (reference.h names no CGAL type).
+add_library(nusselt_verify_reference STATIC src/reference.cc)
+target_link_libraries(nusselt_verify_reference PUBLIC nusselt_verify_cases PRIVATE CGAL::CGAL)
+nusselt_target_options(nusselt_verify_reference)
+
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_executable(nusselt-verify src/main.cc src/predicate_campaign.cc)
+target_link_libraries(nusselt-verify PRIVATE nusselt_verify_reference nusselt_verify_cases
+                                             CLI11::CLI11 nlohmann_json::nlohmann_json
+                                             Threads::Threads)
+nusselt_target_options(nusselt-verify)
+install(TARGETS nusselt-verify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(NUSSELT_BUILD_TESTS)
+  add_executable(nusselt_verify_test test/predicates_crosscheck_test.cc)
+  target_link_libraries(nusselt_verify_test PRIVATE nusselt_verify_reference nusselt_verify_cases
+                                                    nusselt_robust_internal GTest::gtest_main)
+  nusselt_target_options(nusselt_verify_test)
+  gtest_discover_tests(nusselt_verify_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  # The command-line campaign on every class: exit status 0 means no disagreement.
+  foreach(cls R D Z X)
+    add_test(NAME verify_predicates_cli_${cls}
+             COMMAND nusselt-verify predicates --cases 20000 --seed 1 --class ${cls} --no-progress
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/verify-out)
+    set_tests_properties(verify_predicates_cli_${cls} PROPERTIES TIMEOUT 300)
+  endforeach()
+  # A bad class is a usage error (exit status 2, not 0).
+  add_test(NAME verify_predicates_cli_bad_class
+           COMMAND sh -c "\"$1\" predicates --cases 10 --class Q; test $? -eq 2" sh
+                   $<TARGET_FILE:nusselt-verify>)
+endif()

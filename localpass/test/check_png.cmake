@@ -1,0 +1,10 @@
+# check_png.cmake -DFILE=<path>: fails unless FILE exists and starts with the PNG signature.
+if(NOT EXISTS "${FILE}")
+  message(FATAL_ERROR "missing image: ${FILE}")
+endif()
+file(READ "${FILE}" signature LIMIT 8 HEX)
+if(NOT signature STREQUAL "89504e470d0a1a0a")
+  message(FATAL_ERROR "not a PNG file: ${FILE} (starts with ${signature})")
+endif()
+file(SIZE "${FILE}" size)
+message(STATUS "${FILE}: PNG, ${size} bytes")

@@ -6,8 +6,11 @@
 //
 //   1. a triage stage: double evaluation with a rigorous error bound (semi-static filter); it
 //      answers only when the sign is certain;
-//   2. combinatorial shortcuts for exact zeros that meshes produce all the time (shared
-//      endpoints, a vertex that is an endpoint of an edge, a repeated circle);
+//   2. shortcuts for exact zeros that meshes produce all the time: combinatorial ones (shared
+//      endpoints, a vertex that is an endpoint of an edge, a repeated circle), a grid
+//      certificate (inputs on a common dyadic grid 2^g make the value a multiple of 2^(k g), so
+//      an uncertain triage below that step proves zero), and for ImplicitSide the exact signs of
+//      its four degree-3 factors when they decide the 2x2 determinant;
 //   3. for Orient and ImplicitSide, a refine stage: the same polynomial in double-word
 //      arithmetic with exact differences and an error bound of ~64 u^2 times the permanent
 //      (u = 2^-53), which decides nearly degenerate inputs without exact arithmetic;

@@ -28,9 +28,10 @@ struct StageCounts {
   }
 };
 
-// One StageCounts per public predicate. CircleSide counts under Orient or PlaneSide;
-// CompareAlongArc counts under its own entry (its ImplicitSide and side evaluations are not
-// counted twice).
+// One StageCounts per public predicate; each call that returns increments exactly one counter
+// (calls that throw are not counted). CircleSide counts under Orient or PlaneSide;
+// CompareAlongArc counts the stage that decided its degree-6 part under its own entry (its
+// side evaluations are not counted again), and so does ImplicitSide for its internal signs.
 struct PredicateStats {
   StageCounts orient;
   StageCounts plane_side;

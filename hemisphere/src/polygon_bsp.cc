@@ -46,7 +46,33 @@ PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
 
 int PolygonBsp::Build(std::vector<int> ids) {
   if (ids.empty()) return -1;
-  // Splitter: the first polygon (input order keeps the build reproducible).
+  // Splitter: among up to kCandidates polygons spread over the list, the one whose plane splits
+  // the fewest others, then balances best (a deterministic choice: the build is reproducible).
+  constexpr std::size_t kCandidates = 8;
+  std::size_t best = 0;
+  if (ids.size() > 2) {
+    long best_cost = -1;
+    const std::size_t step = std::max<std::size_t>(1, ids.size() / kCandidates);
+    for (std::size_t c = 0; c < ids.size() && c / step < kCandidates; c += step) {
+      const std::vector<Vec3>& sv = pieces_[ids[c]].vertices;
+      const std::size_t ct = *PlaneTriple(sv);
+      long splits = 0, balance = 0;
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        if (k == c) continue;
+        bool pos = false, neg = false;
+        for (const Vec3& q : pieces_[ids[k]].vertices) {
+          const Sign o = robust::Orient(sv[0], sv[ct], sv[ct + 1], q);
+          pos |= o == Sign::Positive;
+          neg |= o == Sign::Negative;
+        }
+        if (pos && neg) ++splits;
+        balance += pos ? 1 : (neg ? -1 : 0);
+      }
+      const long cost = 8 * splits + (balance < 0 ? -balance : balance);
+      if (best_cost < 0 || cost < best_cost) best_cost = cost, best = c;
+    }
+  }
+  std::swap(ids[0], ids[best]);
   const ScenePolygon splitter = pieces_[ids[0]];
   const std::size_t t = *PlaneTriple(splitter.vertices);
   Node node;

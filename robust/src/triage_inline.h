@@ -117,13 +117,14 @@ inline CircleTerms Terms(const Vec3& x, const GreatCircle& c) {
 // difference: 6 + 5 + 5 + 1 + 1 = 18 roundings, so |D - fl(D)| <= gamma_18 P with P the sum of
 // the absolute values of the monomials in the exact differences (forward error analysis of a
 // fixed evaluation, e.g. Higham, "Accuracy and Stability of Numerical Algorithms", 3.1).
-// P <= Pc (1 - u)^-13 for Pc = p2a p3b + p2b p3a computed from the rounded differences (six
-// factor roundings, seven roundings in forming Pc), so gamma_18 (1 - u)^-13 <= 18u + 560u^2;
+// P <= Pc (1 - u)^-16 for the Pc computed below from the rounded differences (six factor
+// roundings, at most ten roundings in forming Pc), so gamma_18 (1 - u)^-16 <= 18u + 620u^2;
 // with two roundings forming the bound, (18 + 1024u) u. 18 + 1024u = 18 + 2^-43 is exact.
 // Underflow: each side value carries at most the eta terms bounded for Orient (d), below
-// tA = (|A.x| + |A.y| + |A.z|) 2^-960 + 2^-1020 (tB likewise); multiplied by the other side value
-// (at most its permanent) and added to the eta of the two final products, they are covered by
-// 2 (tA (p3b + p2b) + tB (p2a + p3a) + tA tB) + 2^-1020.
+// tA = |A|_1 2^-960 + 2^-1020 (tB likewise); multiplied by the other side value (at most its
+// permanent, below pB3 = |B|_1 M3 and so on, see below) and added to the eta of the two final
+// products, they are covered by 2 (tA (pB3 + pB2) + tB (pA2 + pA3) + tA tB) + 2^-1020. A product
+// in this term that underflows is below 2^-1074, inside the constant.
 inline constexpr double kImplicitSideErr = (18.0 + 1024.0 * kU) * kU;
 
 // Puts an edge circle first: det(n1, n2, n3) = sign * det(e, o2, o3) with e an edge circle.
@@ -153,23 +154,30 @@ inline TriageValue ImplicitSide(const Vec3& x, const GreatCircle& c1, const Grea
   }
   const double ax = e->a().x - x.x, ay = e->a().y - x.y, az = e->a().z - x.z;
   const double bx = e->b().x - x.x, by = e->b().y - x.y, bz = e->b().z - x.z;
-  const double aax = std::fabs(ax), aay = std::fabs(ay), aaz = std::fabs(az);
-  const double abx = std::fabs(bx), aby = std::fabs(by), abz = std::fabs(bz);
   const CircleTerms t2 = Terms(x, *o2), t3 = Terms(x, *o3);
   const double l2a = (ax * t2.nx + ay * t2.ny) + az * t2.nz;
   const double l3b = (bx * t3.nx + by * t3.ny) + bz * t3.nz;
   const double l2b = (bx * t2.nx + by * t2.ny) + bz * t2.nz;
   const double l3a = (ax * t3.nx + ay * t3.ny) + az * t3.nz;
-  const double p2a = (aax * t2.mx + aay * t2.my) + aaz * t2.mz;
-  const double p3b = (abx * t3.mx + aby * t3.my) + abz * t3.mz;
-  const double p2b = (abx * t2.mx + aby * t2.my) + abz * t2.mz;
-  const double p3a = (aax * t3.mx + aay * t3.my) + aaz * t3.mz;
   const double d = l2a * l3b - l2b * l3a;
-  const double perm = p2a * p3b + p2b * p3a;
-  const double ta = ((aax + aay) + aaz) * 0x1p-960 + 0x1p-1020;
-  const double tb = ((abx + aby) + abz) * 0x1p-960 + 0x1p-1020;
-  const double tiny = 2.0 * ((ta * (p3b + p2b) + tb * (p2a + p3a)) + ta * tb) + 0x1p-1020;
-  return {sign < 0 ? -d : d, kImplicitSideErr * perm + tiny};
+  // The permanent of each side value is at most |A|_1 M_k (resp. |B|_1 M_k), M_k = sum_i m_k,i:
+  // four products instead of four absolute dot products, at most ~3 times larger each. They are
+  // the sizes of the side values, so grouping the bound by them keeps every intermediate within
+  // the range of the value computation (a grouping like |A|_1 |B|_1 could underflow while the
+  // result does not). Sums, not fmax: a NaN must reach the bound.
+  const double sa = (std::fabs(ax) + std::fabs(ay)) + std::fabs(az);
+  const double sb = (std::fabs(bx) + std::fabs(by)) + std::fabs(bz);
+  const double m2 = (t2.mx + t2.my) + t2.mz;
+  const double m3 = (t3.mx + t3.my) + t3.mz;
+  const double pa2 = sa * m2, pb3 = sb * m3, pb2 = sb * m2, pa3 = sa * m3;
+  const double perm = pa2 * pb3 + pb2 * pa3;
+  const double ta = sa * 0x1p-960 + 0x1p-1020;
+  const double tb = sb * 0x1p-960 + 0x1p-1020;
+  const double tiny = 2.0 * ((ta * (pb3 + pb2) + tb * (pa2 + pa3)) + ta * tb) + 0x1p-1020;
+  // d is finite exactly when nothing overflowed in its evaluation (an infinity never turns
+  // finite again without a NaN). The grouped permanent need not overflow with it, so
+  // (d - d), NaN for an infinite d and 0 otherwise, makes such a triage uncertain.
+  return {sign < 0 ? -d : d, (kImplicitSideErr * perm + tiny) + (d - d)};
 }
 
 }  // namespace nusselt::robust::internal::triage

@@ -16,6 +16,7 @@ option(NUSSELT_BUILD_TESTS "Build the unit tests (GoogleTest)" ON)
 set(NUSSELT_BUILD_VERIFY "AUTO" CACHE STRING "Build verify/ (needs CGAL, MPFR): ON, OFF or AUTO")
 set(NUSSELT_BUILD_BENCH "AUTO" CACHE STRING "Build bench/ (needs Google Benchmark, CGAL): ON, OFF or AUTO")
 option(NUSSELT_WERROR "Treat warnings in our own code as errors" ON)
+option(NUSSELT_FUZZ "Build the libFuzzer harnesses in verify/fuzz (clang; see the fuzz preset)" OFF)
 
 # Core dependencies: GMP and GLM only.
 find_package(PkgConfig REQUIRED)
@@ -59,6 +60,10 @@ else()
 endif()
 
 add_subdirectory(localpass)
+
+if(NUSSELT_FUZZ)
+  add_subdirectory(verify/fuzz)
+endif()
 
 # ---- Installed CMake package: find_package(nusselt CONFIG REQUIRED) -> nusselt::robust ----
 install(EXPORT nusselt-targets NAMESPACE nusselt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nusselt)

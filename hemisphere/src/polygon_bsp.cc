@@ -5,6 +5,10 @@
 #include <cmath>
 #include <optional>
 
+#include "nusselt/hemisphere/face_decomposition.h"
+#include "nusselt/robust/constructions.h"
+#include "nusselt/robust/error.h"
+
 namespace nusselt::hemisphere {
 namespace {
 
@@ -32,6 +36,22 @@ std::optional<std::size_t> PlaneTriple(const std::vector<Vec3>& v) {
   return std::nullopt;
 }
 
+// A piece as exactly planar convex polygons (itself when it already is one; triangles when it is
+// not exactly planar; face_decomposition.h). If rounding made a sliver non-simple, a fan of its
+// non-degenerate triangles stands in for it (an error of the order of the rounding, at most).
+std::vector<std::vector<Vec3>> CutPieces(const std::vector<Vec3>& v) {
+  if (v.size() < 3 || !PlaneTriple(v)) return {};
+  try {
+    return ConvexPieces(v);
+  } catch (const Error&) {
+    std::vector<std::vector<Vec3>> fan;
+    for (std::size_t i = 1; i + 1 < v.size(); ++i) {
+      if (NotCollinear(v[0], v[i], v[i + 1])) fan.push_back({v[0], v[i], v[i + 1]});
+    }
+    return fan;
+  }
+}
+
 }  // namespace
 
 PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
@@ -42,6 +62,34 @@ PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
     pieces_.push_back(std::move(p));
   }
   root_ = Build(std::move(ids));
+  Decompose();
+}
+
+void PolygonBsp::Decompose() {
+  // The pieces that splits created are in general a few ulps off one plane and may be slightly
+  // non-convex; ProjectConvex needs exactly planar convex polygons (seen from a point near its
+  // plane, a twisted quad need not project to a convex spherical polygon, and the coverage BSP
+  // then counted regions twice: covered reached 1.5 on a 3,600-triangle room). Each piece a node
+  // visits is replaced by its exact convex planar parts, after the build, so the tree itself
+  // (and its termination) is unchanged; the parts of one piece are visited together, in place
+  // of it.
+  for (Node& node : nodes_) {
+    std::vector<int> parts;
+    for (int id : node.coplanar) {
+      const std::vector<Vec3> v = pieces_[id].vertices;  // copy: pieces_ grows below
+      const int face = pieces_[id].id;
+      std::vector<std::vector<Vec3>> cut = CutPieces(v);
+      if (cut.size() == 1 && cut[0] == v) {
+        parts.push_back(id);
+        continue;
+      }
+      for (std::vector<Vec3>& c : cut) {
+        parts.push_back(static_cast<int>(pieces_.size()));
+        pieces_.push_back(ScenePolygon{std::move(c), face});
+      }
+    }
+    node.coplanar = std::move(parts);
+  }
 }
 
 int PolygonBsp::Build(std::vector<int> ids) {
@@ -99,12 +147,19 @@ int PolygonBsp::Build(std::vector<int> ids) {
       back.push_back(id);
     } else {
       // Split by the base plane; crossing points rounded once: p = a + t (b - a) with
-      // t = oa / (oa - ob) from the (double) orientation values of the endpoints.
+      // t = oa / (oa - ob) from the (double) orientation values of the endpoints. The plane
+      // normal (p1 - p0) x (p2 - p0) is the accurately rounded CircleNormal: the plain double
+      // cross product loses its direction for a nearly collinear splitter triple (relative error
+      // eps / sin of its smallest angle), which can put crossing points visibly off the exact
+      // plane that Orient classifies against, so that pieces reach across it and the
+      // front-to-back order fails (seen with sliver splitters: 2e-6 of the hemisphere credited
+      // to a hidden face). oa and ob have opposite signs, so oa - ob does not cancel.
       ++splits_;
+      const Vec3 normal =
+          robust::CircleNormal(node.p0, robust::GreatCircle::Edge(node.p1, node.p2));
       const auto value = [&](const Vec3& q) {
-        const Vec3 d1 = node.p1 - node.p0, d2 = node.p2 - node.p0, e = q - node.p0;
-        return (d1.y * d2.z - d1.z * d2.y) * e.x + (d1.z * d2.x - d1.x * d2.z) * e.y +
-               (d1.x * d2.y - d1.y * d2.x) * e.z;
+        const Vec3 e = q - node.p0;
+        return normal.x * e.x + normal.y * e.y + normal.z * e.z;
       };
       std::vector<Vec3> pv, nv;
       for (std::size_t i = 0; i < v.size(); ++i) {
@@ -125,7 +180,8 @@ int PolygonBsp::Build(std::vector<int> ids) {
       const int pid = static_cast<int>(pieces_.size());
       pieces_.push_back(ScenePolygon{pv, pieces_[id].id});
       pieces_.push_back(ScenePolygon{nv, pieces_[id].id});
-      // Rounded crossing points may make a piece degenerate; such pieces are dropped.
+      // Rounded crossing points may make a piece degenerate; such pieces are dropped. They may
+      // also make it non-planar or non-convex by a few ulps: see Decompose().
       if (PlaneTriple(pieces_[pid].vertices)) front.push_back(pid);
       if (PlaneTriple(pieces_[pid + 1].vertices)) back.push_back(pid + 1);
     }

@@ -1,6 +1,9 @@
 // localpass/app/main.cc — the `nusselt` command line.
 //
 //   nusselt demo [--out DIR] [--json]   naive vs exact orientation on a near-degenerate grid
+//   nusselt irradiance SCENE.obj --points POINTS.json [--direct] [--fragments] [--cull-backfaces]
+//                      [--allow-non-planar] [--allow-missing-materials] [--planarity-tolerance T]
+//                                       exact irradiance at points (irradiance_command.h)
 //   nusselt --version | --help
 //
 // Exit status: 0 on success; 1 on an error (bad input, unwritable file: the message names it and
@@ -12,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "irradiance_command.h"
 #include "orient_demo.h"
 
 #ifndef NUSSELT_VERSION
@@ -34,10 +38,46 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   demo_command->add_flag("--json", demo.json, "Print the summary as one JSON object");
 
+  nusselt::app::IrradianceCommandOptions irr;
+  CLI::App* irr_command = app.add_subcommand(
+      "irradiance",
+      "Exact irradiance H (paper eq. 4) at points, by brute force over all faces of an OBJ scene; "
+      "prints one JSON object {\"points\":[{\"H\":[r,g,b],\"covered\":c,"
+      "\"patches_projected\":k,...},...]}");
+  irr_command->add_option("scene", irr.scene, "Wavefront OBJ scene (materials from its MTL files)")
+      ->required()
+      ->type_name("SCENE.obj");
+  irr_command
+      ->add_option("--points", irr.points,
+                   "JSON array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...] "
+                   "(n need not be unit length)")
+      ->required()
+      ->type_name("POINTS.json");
+  irr_command->add_flag("--direct", irr.direct,
+                        "Radiosity B of every face is its MTL Ke (emitters only, no global pass). "
+                        "The global pass does not exist yet: without --direct the command does "
+                        "the same");
+  irr_command->add_flag("--fragments", irr.fragments,
+                        "List each point's visible faces (face, front, solid_angle, form_factor)");
+  irr_command->add_flag("--cull-backfaces", irr.cull_backfaces,
+                        "Drop faces seen from behind instead of letting them occlude (valid for "
+                        "closed solids only)");
+  irr_command->add_flag("--allow-non-planar", irr.allow_non_planar,
+                        "Warn about faces beyond the planarity tolerance and split them into "
+                        "triangles, instead of failing");
+  irr_command->add_flag("--allow-missing-materials", irr.allow_missing_materials,
+                        "Warn about missing MTL files and undefined materials (Kd = Ke = 0), "
+                        "instead of failing");
+  irr_command
+      ->add_option("--planarity-tolerance", irr.planarity_tolerance,
+                   "Largest vertex distance from a face's plane, relative to its diameter")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (*demo_command) return nusselt::app::RunOrientDemo(demo);
+    if (*irr_command) return nusselt::app::RunIrradiance(irr);
   } catch (const std::exception& e) {
     // nusselt::Error's message starts with its code name ("bad-file: ...").
     std::fprintf(stderr, "nusselt: error: %s\n", e.what());

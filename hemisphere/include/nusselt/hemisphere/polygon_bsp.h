@@ -5,7 +5,9 @@
 // Splitting creates new vertices by a rounded construction (once, at build time); the pieces are
 // then treated as input polygons. All classifications (which side of a base plane a vertex or
 // the viewpoint lies on) are exact Orient signs. Rounding the split vertices can leave a piece a
-// few ulps off its base plane; the order it implies is then exact for the pieces as built.
+// few ulps off its base plane; the order it implies is then exact for the pieces as built. After
+// the build every piece that is not exactly planar and convex is replaced by its exact convex
+// planar parts (face_decomposition.h), which FrontToBack visits in its place.
 #pragma once
 
 #include <cstddef>
@@ -43,6 +45,7 @@ class PolygonBsp {
     int front = -1, back = -1;  // subtrees: positive / negative side of Orient(p0, p1, p2, .)
   };
   int Build(std::vector<int> ids);
+  void Decompose();
   bool Visit(int node, const Vec3& x, const std::function<bool(const ScenePolygon&)>& visit) const;
 
   std::vector<ScenePolygon> pieces_;

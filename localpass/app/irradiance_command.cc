@@ -1,0 +1,151 @@
+// localpass/app/irradiance_command.cc
+#include "irradiance_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "nusselt/hemisphere/irradiance.h"
+#include "nusselt/localpass/scene.h"
+#include "nusselt/robust/error.h"
+
+namespace nusselt::app {
+namespace {
+
+using robust::Vec3;
+
+struct Query {
+  Vec3 p, n;
+};
+
+[[noreturn]] void Bad(const std::string& file, const std::string& why) {
+  throw Error(ErrorCode::kBadFile, file + ": " + why);
+}
+
+std::vector<Query> ReadPoints(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Bad(path, "cannot open the points file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    const std::size_t at = what.find("] ");
+    Bad(path, "invalid JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
+  }
+  if (!j.is_array())
+    Bad(path, "expected an array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...]");
+  std::vector<Query> out;
+  out.reserve(j.size());
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const nlohmann::json& q = j[i];
+    const std::string where = "point " + std::to_string(i) + ": ";
+    if (!q.is_object()) Bad(path, where + "expected an object {\"p\":[x,y,z],\"n\":[nx,ny,nz]}");
+    for (const auto& [key, value] : q.items()) {
+      if (key != "p" && key != "n") Bad(path, where + "unknown key \"" + key + "\"");
+    }
+    const auto vec = [&](const char* key) {
+      if (!q.contains(key)) Bad(path, where + "missing \"" + key + "\"");
+      const nlohmann::json& a = q[key];
+      if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() ||
+          !a[2].is_number()) {
+        Bad(path, where + "\"" + key + "\" must be an array of 3 numbers");
+      }
+      const Vec3 v(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+        Bad(path, where + "\"" + key + "\" is not finite");
+      }
+      return v;
+    };
+    Query query{vec("p"), vec("n")};
+    if (query.n.x == 0.0 && query.n.y == 0.0 && query.n.z == 0.0)
+      Bad(path, where + "\"n\" is zero");
+    out.push_back(query);
+  }
+  return out;
+}
+
+}  // namespace
+
+int RunIrradiance(const IrradianceCommandOptions& options) {
+  localpass::LoadOptions load;
+  load.planarity_tolerance = options.planarity_tolerance;
+  load.allow_non_planar = options.allow_non_planar;
+  load.allow_missing_materials = options.allow_missing_materials;
+  localpass::Scene scene;
+  try {
+    scene = localpass::LoadObj(options.scene, load);
+  } catch (const Error& e) {
+    // Name the command-line switch that relaxes the check, where there is one.
+    std::string what = e.what();
+    const std::string prefix = std::string(ErrorCodeName(e.code())) + ": ";
+    if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+    if (what.find(": not planar:") != std::string::npos) {
+      what += " (--allow-non-planar splits such faces into triangles)";
+    } else if (what.find("material library") != std::string::npos ||
+               what.find("usemtl '") != std::string::npos) {
+      what += " (--allow-missing-materials gives such faces Kd = Ke = 0)";
+    }
+    throw Error(e.code(), what);
+  }
+  for (const std::string& w : scene.warnings)
+    std::fprintf(stderr, "nusselt: warning: %s\n", w.c_str());
+  const std::vector<Query> points = ReadPoints(options.points);
+
+  // --direct: B = Ke. The global pass does not exist yet, so this is the only mode.
+  const hemisphere::ExactScene exact(localpass::DirectFaces(scene));
+  hemisphere::IrradianceOptions io;
+  io.cull_backfaces = options.cull_backfaces;
+  io.want_fragments = options.fragments;
+
+  const bool progress = points.size() >= 20 && isatty(fileno(stderr));
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    hemisphere::PointIrradiance r;
+    try {
+      r = hemisphere::Irradiance(exact, points[i].p, points[i].n, io);
+    } catch (const Error& e) {
+      throw Error(e.code(), options.points + ": point " + std::to_string(i) + ": " + e.what());
+    }
+    nlohmann::ordered_json o;
+    o["H"] = {r.H.x, r.H.y, r.H.z};
+    o["covered"] = r.covered;
+    o["patches_projected"] = r.patches_projected;
+    o["fully_covered"] = r.fully_covered;
+    if (options.fragments) {
+      nlohmann::ordered_json f = nlohmann::ordered_json::array();
+      for (const hemisphere::FaceFragment& g : r.fragments) {
+        f.push_back({{"face", g.face},
+                     {"front", g.front},
+                     {"solid_angle", g.solid_angle},
+                     {"form_factor", g.form_factor}});
+      }
+      o["fragments"] = std::move(f);
+    }
+    results.push_back(std::move(o));
+    const auto now = std::chrono::steady_clock::now();
+    if (progress && (now - last > std::chrono::milliseconds(250) || i + 1 == points.size())) {
+      last = now;
+      std::fprintf(stderr, "\rnusselt irradiance: %zu/%zu points, %.1f s", i + 1, points.size(),
+                   std::chrono::duration<double>(now - start).count());
+      if (i + 1 == points.size()) std::fprintf(stderr, "\n");
+    }
+  }
+  nlohmann::ordered_json out;
+  out["points"] = std::move(results);
+  std::cout << out.dump() << "\n";
+  std::cout.flush();
+  if (!std::cout) throw Error(ErrorCode::kBadFile, "stdout: write error");
+  return 0;
+}
+
+}  // namespace nusselt::app

@@ -1,0 +1,399 @@
+// localpass/test/irradiance_cli_test.cc — `nusselt irradiance` end to end: OBJ/MTL and points
+// written here, the built command run, its JSON parsed. Closed-form form factors (parallel and
+// perpendicular rectangles, straddling the horizon, tiny and far) to 1e-12 relative; a closed
+// Cornell box covered to 1e-12; order independence; errors naming the file.
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nusselt/hemisphere/form_factor.h"
+#include "nusselt/robust/predicates.h"
+#include "test_files.h"
+
+namespace nusselt::localpass {
+namespace {
+
+using hemisphere::ParallelRectangleFormFactor;
+using hemisphere::PerpendicularRectangleFormFactor;
+using robust::Vec3;
+using test_util::ReadFile;
+using test_util::TempDir;
+
+const std::string kCli = NUSSELT_CLI;
+const std::string kScenes = NUSSELT_SCENES_DIR;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result RunCli(const TempDir& d, const std::string& args) {
+  const std::string out = d.Path("stdout.txt"), err = d.Path("stderr.txt");
+  const std::string cmd = "'" + kCli + "' " + args + " > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
+  return r;
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+std::string F(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+std::string V(const Vec3& p) { return "v " + F(p.x) + " " + F(p.y) + " " + F(p.z) + "\n"; }
+
+// An OBJ of polygons (each its own vertices) with material "e<k>" for face k when emission[k] is
+// nonzero, "dark" otherwise; writes name.obj and name.mtl.
+std::string WriteScene(const TempDir& d, const std::string& name,
+                       const std::vector<std::vector<Vec3>>& faces,
+                       const std::vector<Vec3>& emission) {
+  // (ostringstream rather than string +: GCC 12 -O3 gives a -Wrestrict false positive, PR 105329.)
+  std::ostringstream mtl, obj;
+  mtl << "newmtl dark\nKd 0.5 0.5 0.5\n";
+  obj << "mtllib " << name << ".mtl\n";
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const Vec3 e = k < emission.size() ? emission[k] : Vec3(0.0);
+    std::ostringstream mat;
+    if (e != Vec3(0.0)) {
+      mat << "e" << k;
+      mtl << "newmtl " << mat.str() << "\nKd 0 0 0\nKe " << F(e.x) << " " << F(e.y) << " " << F(e.z)
+          << "\n";
+    } else {
+      mat << "dark";
+    }
+    for (const Vec3& p : faces[k]) obj << V(p);
+    obj << "usemtl " << mat.str() << "\nf";
+    for (std::size_t i = faces[k].size(); i > 0; --i) obj << " -" << i;
+    obj << "\n";
+  }
+  d.Write(name + ".mtl", mtl.str());
+  return d.Write(name + ".obj", obj.str());
+}
+
+std::string WritePoints(const TempDir& d, const std::string& name,
+                        const std::vector<std::pair<Vec3, Vec3>>& points) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& [p, n] : points) j.push_back({{"p", {p.x, p.y, p.z}}, {"n", {n.x, n.y, n.z}}});
+  return d.Write(name, j.dump());
+}
+
+nlohmann::json Irradiance(const TempDir& d, const std::string& obj, const std::string& points,
+                          const std::string& flags = "--direct") {
+  const Result r =
+      RunCli(d, "irradiance " + Quote(obj) + " --points " + Quote(points) + " " + flags);
+  EXPECT_EQ(r.code, 0) << r.err;
+  if (r.code != 0) return nlohmann::json::object({{"points", nlohmann::json::array()}});
+  return nlohmann::json::parse(r.out);
+}
+
+void ExpectRel(double got, double want, const std::string& what) {
+  EXPECT_NEAR(got, want, 1e-12 * std::fabs(want))
+      << what << ": got " << F(got) << " want " << F(want);
+}
+
+// Rectangle [x0, x1] x [y0, y1] at height z = c facing down (-z).
+std::vector<Vec3> Ceiling(double x0, double x1, double y0, double y1, double c) {
+  return {{x0, y0, c}, {x0, y1, c}, {x1, y1, c}, {x1, y0, c}};
+}
+// Rectangle [x0, x1] x [z0, z1] in the plane y = c facing -y.
+std::vector<Vec3> Wall(double x0, double x1, double z0, double z1, double c) {
+  return {{x0, c, z0}, {x1, c, z0}, {x1, c, z1}, {x0, c, z1}};
+}
+
+TEST(IrradianceCli, ParallelRectangleClosedForm) {
+  TempDir d;
+  const Vec3 ke(1.0, 0.5, 17.0);
+  int n = 0;
+  for (double a : {0.25, 1.0, 8.0}) {
+    for (double b : {0.5, 3.0}) {
+      for (double c : {0.125, 1.0, 16.0}) {
+        const std::string obj =
+            WriteScene(d, "par" + std::to_string(n++), {Ceiling(0, a, 0, b, c)}, {ke});
+        // Corner point; centre point (four corner rectangles); corner point seen with a long
+        // normal.
+        const std::string pts = WritePoints(d, "p.json",
+                                            {{Vec3(0.0), Vec3(0, 0, 1)},
+                                             {Vec3(0.5 * a, 0.5 * b, 0), Vec3(0, 0, 1)},
+                                             {Vec3(a, b, 0), Vec3(0, 0, 123.0)}});
+        const nlohmann::json j = Irradiance(d, obj, pts);
+        ASSERT_EQ(j["points"].size(), 3u);
+        const double f = ParallelRectangleFormFactor(a, b, c);
+        const double fc = 4 * ParallelRectangleFormFactor(0.5 * a, 0.5 * b, c);
+        for (int k = 0; k < 3; ++k) {
+          ExpectRel(j["points"][0]["H"][k].get<double>(), ke[k] * f, "corner");
+          ExpectRel(j["points"][1]["H"][k].get<double>(), ke[k] * fc, "centre");
+          ExpectRel(j["points"][2]["H"][k].get<double>(), ke[k] * f, "far corner");
+        }
+        ExpectRel(j["points"][0]["covered"].get<double>(), f, "covered");
+        EXPECT_EQ(j["points"][0]["patches_projected"].get<int>(), 1);
+        EXPECT_FALSE(j["points"][0].contains("fragments"));
+      }
+    }
+  }
+}
+
+TEST(IrradianceCli, PerpendicularRectangleClosedFormAndHorizon) {
+  TempDir d;
+  int n = 0;
+  for (double a : {0.25, 1.0, 4.0}) {
+    for (double b : {0.5, 2.0, 32.0}) {
+      for (double c : {0.0625, 1.0, 8.0}) {
+        for (double below : {0.0, 0.5 * a, 3.0}) {  // below > 0: straddles the horizon
+          const std::string obj =
+              WriteScene(d, "perp" + std::to_string(n++), {Wall(0, b, -below, a, c)}, {Vec3(2.0)});
+          const std::string pts = WritePoints(
+              d, "p.json", {{Vec3(0.0), Vec3(0, 0, 1)}, {Vec3(0.5 * b, 0, 0), Vec3(0, 0, 0.5)}});
+          const nlohmann::json j = Irradiance(d, obj, pts, "--direct --fragments");
+          ASSERT_EQ(j["points"].size(), 2u);
+          // Only the part above the tangent plane counts: the closed form of [0, a].
+          const double f = PerpendicularRectangleFormFactor(a, b, c);
+          const double fm = 2 * PerpendicularRectangleFormFactor(a, 0.5 * b, c);
+          ExpectRel(j["points"][0]["H"][0].get<double>(), 2 * f, "corner");
+          ExpectRel(j["points"][1]["H"][1].get<double>(), 2 * fm, "middle");
+          const nlohmann::json& fr = j["points"][0]["fragments"];
+          ASSERT_EQ(fr.size(), 1u);
+          EXPECT_EQ(fr[0]["face"].get<int>(), 0);
+          EXPECT_TRUE(fr[0]["front"].get<bool>());
+          ExpectRel(fr[0]["form_factor"].get<double>(), f, "fragment");
+        }
+      }
+    }
+  }
+}
+
+TEST(IrradianceCli, TinyFarRectangle) {
+  TempDir d;
+  const std::string obj =
+      WriteScene(d, "tiny", {Ceiling(0, 1e-6, 0, 1e-6, 1e3), Wall(0, 1e-6, 0, 1e-6, 1e3)},
+                 {Vec3(1.0), Vec3(5.0)});
+  const std::string pts = WritePoints(d, "p.json", {{Vec3(0.0), Vec3(0, 0, 1)}});
+  const nlohmann::json j = Irradiance(d, obj, pts);
+  const double want = ParallelRectangleFormFactor(1e-6, 1e-6, 1e3) +
+                      5 * PerpendicularRectangleFormFactor(1e-6, 1e-6, 1e3);
+  EXPECT_GT(want, 0.0);
+  ExpectRel(j["points"][0]["H"][0].get<double>(), want, "tiny far");
+}
+
+// The Cornell box with a front wall added (the original is open at +z), in a temp folder with a
+// copy of its MTL. Returns the faces as written (for shuffling) or an empty vector without scenes.
+struct Cornell {
+  std::vector<std::vector<Vec3>> faces;
+  std::vector<std::string> materials;
+  std::string mtl;
+};
+
+Cornell ReadCornell() {
+  Cornell c;
+  const std::string dir = kScenes + "/cornell-box/";
+  if (!std::filesystem::exists(dir + "CornellBox-Original.obj")) return c;
+  std::istringstream in(ReadFile(dir + "CornellBox-Original.obj"));
+  std::vector<Vec3> v;
+  std::string line, mat;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "v") {
+      Vec3 p;
+      ls >> p.x >> p.y >> p.z;
+      v.push_back(p);
+    } else if (key == "usemtl") {
+      ls >> mat;
+    } else if (key == "f") {
+      std::vector<Vec3> f;
+      long i;
+      while (ls >> i) f.push_back(v[static_cast<std::size_t>(i < 0 ? long(v.size()) + i : i - 1)]);
+      c.faces.push_back(f);
+      c.materials.push_back(mat);
+    }
+  }
+  // Front wall at z = 0.99 facing -z (into the room), on the open side's edges.
+  c.faces.push_back(
+      {{-1.01, 0.00, 0.99}, {-1.02, 1.99, 0.99}, {1.00, 1.99, 0.99}, {1.00, 0.00, 0.99}});
+  c.materials.push_back("backWall");
+  c.mtl = ReadFile(dir + "CornellBox-Original.mtl");
+  return c;
+}
+
+std::string WriteCornell(const TempDir& d, const std::string& name, const Cornell& c,
+                         const std::vector<std::size_t>& order) {
+  d.Write(name + ".mtl", c.mtl);
+  std::string obj = "mtllib " + name + ".mtl\n";
+  for (std::size_t k : order) {
+    for (const Vec3& p : c.faces[k]) obj += V(p);
+    obj += "usemtl " + c.materials[k] + "\nf";
+    for (std::size_t i = c.faces[k].size(); i > 0; --i) obj += " -" + std::to_string(i);
+    obj += "\n";
+  }
+  return d.Write(name + ".obj", obj);
+}
+
+std::vector<std::pair<Vec3, Vec3>> CornellPoints() {
+  std::vector<std::pair<Vec3, Vec3>> p{
+      {{0.0, 1e-6, 0.8}, {0, 1, 0}},          // floor, in front of the short box
+      {{-0.8, 1e-3, 0.8}, {0, 1, 0}},         // floor, left front
+      {{0.3, 1.99 - 1e-6, 0.5}, {0, -1, 0}},  // ceiling
+      {{0.0, 1.0, -1.04 + 1e-6}, {0, 0, 1}},  // back wall
+      {{1.0 - 1e-6, 1.5, 0.5}, {-1, 0, 0}},   // right wall
+      {{-0.95, 0.9, 0.5}, {1, 0, 0}},         // near the (non-planar) left wall
+      {{0.2, 1.7, 0.9}, {0.3, -1, -0.2}},     // in the air, looking down
+      {{0.0, 1.98 + 1e-4, 0.0}, {0, -1, 0}},  // between the light and the ceiling, looking down
+  };
+  return p;
+}
+
+TEST(IrradianceCli, ClosedCornellBoxIsCovered) {
+  const Cornell c = ReadCornell();
+  if (c.faces.empty()) GTEST_SKIP() << "no shared scenes";
+  ASSERT_EQ(c.faces.size(), 19u);
+  TempDir d;
+  std::vector<std::size_t> order(c.faces.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::string obj = WriteCornell(d, "closed", c, order);
+  const auto pts = CornellPoints();
+  const nlohmann::json j =
+      Irradiance(d, obj, WritePoints(d, "p.json", pts), "--direct --allow-non-planar");
+  ASSERT_EQ(j["points"].size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_NEAR(j["points"][i]["covered"].get<double>(), 1.0, 1e-12) << "point " << i;
+  }
+  // The floor points see the light (Ke 17 12 4): H in the ratio of Ke.
+  const double h0 = j["points"][0]["H"][0].get<double>();
+  EXPECT_GT(h0, 0.0);
+  EXPECT_NEAR(j["points"][0]["H"][1].get<double>(), h0 * 12 / 17, 1e-15 * h0);
+  // Above the light: it is seen from behind and emits nothing upwards.
+  EXPECT_EQ(j["points"][7]["H"][0].get<double>(), 0.0);
+}
+
+TEST(IrradianceCli, CornellBoxMmHasNoEmitters) {
+  const std::string obj = kScenes + "/cornell-box-mm/cornell_box.obj";
+  if (!std::filesystem::exists(obj)) GTEST_SKIP() << "no shared scenes";
+  TempDir d;
+  const std::string pts = WritePoints(d, "p.json", {{Vec3(278, 1, 279), Vec3(0, 1, 0)}});
+  const nlohmann::json j = Irradiance(d, obj, pts, "--direct --allow-non-planar");
+  EXPECT_EQ(j["points"][0]["H"], nlohmann::json::array({0.0, 0.0, 0.0}));
+  EXPECT_GT(j["points"][0]["covered"].get<double>(), 0.5);  // open at the front (z = 0)
+}
+
+TEST(IrradianceCli, ShufflingFacesChangesNothing) {
+  const Cornell c = ReadCornell();
+  if (c.faces.empty()) GTEST_SKIP() << "no shared scenes";
+  TempDir d;
+  std::vector<std::size_t> order(c.faces.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto pts = CornellPoints();
+  const std::string points = WritePoints(d, "p.json", pts);
+  const std::string flags = "--direct --allow-non-planar --fragments";
+  const nlohmann::json a = Irradiance(d, WriteCornell(d, "a", c, order), points, flags);
+  // The two duplicated box faces (coplanar copies): which copy is credited with their common
+  // visible part depends on the order; compare their sum.
+  std::map<std::size_t, std::size_t> group;
+  for (std::size_t i = 0; i < c.faces.size(); ++i) {
+    group[i] = i;
+    for (std::size_t k = 0; k < i; ++k) {
+      std::vector<Vec3> x = c.faces[i], y = c.faces[k];
+      const auto less = [](const Vec3& p, const Vec3& q) {
+        return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
+      };
+      std::sort(x.begin(), x.end(), less);
+      std::sort(y.begin(), y.end(), less);
+      if (x == y) group[i] = group[k];
+    }
+  }
+  std::mt19937_64 g(17);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::shuffle(order.begin(), order.end(), g);
+    const nlohmann::json b = Irradiance(d, WriteCornell(d, "b", c, order), points, flags);
+    ASSERT_EQ(b["points"].size(), pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const auto& pa = a["points"][i];
+      const auto& pb = b["points"][i];
+      for (int k = 0; k < 3; ++k) {
+        const double ha = pa["H"][k].get<double>(), hb = pb["H"][k].get<double>();
+        EXPECT_NEAR(ha, hb, 1e-12 * std::fabs(ha)) << "point " << i;
+      }
+      std::map<std::size_t, double> fa, fb;
+      for (const auto& f : pa["fragments"]) {
+        fa[group[f["face"].get<std::size_t>()]] += f["form_factor"].get<double>();
+      }
+      for (const auto& f : pb["fragments"]) {  // map the shuffled face index back
+        fb[group[order[f["face"].get<std::size_t>()]]] += f["form_factor"].get<double>();
+      }
+      for (const auto& [face, ff] : fa) {
+        EXPECT_NEAR(ff, fb[face], 1e-12 * std::max(1.0, ff)) << "point " << i << " face " << face;
+      }
+      for (const auto& [face, ff] : fb) EXPECT_TRUE(fa.count(face) || ff == 0.0) << face;
+    }
+  }
+}
+
+TEST(IrradianceCli, Errors) {
+  TempDir d;
+  const std::string good = WriteScene(d, "good", {Ceiling(0, 1, 0, 1, 1)}, {Vec3(1.0)});
+  const std::string pts = WritePoints(d, "p.json", {{Vec3(0.0), Vec3(0, 0, 1)}});
+  const auto expect_error = [&](const std::string& args, const std::vector<std::string>& parts) {
+    const Result r = RunCli(d, args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
+    for (const std::string& p : parts) {
+      EXPECT_NE(r.err.find(p), std::string::npos)
+          << args << ": stderr lacks '" << p << "': " << r.err;
+    }
+  };
+  const std::string missing = d.Path("missing.obj");
+  expect_error("irradiance " + Quote(missing) + " --points " + Quote(pts),
+               {missing, "cannot open"});
+  const std::string malformed = d.Write("malformed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
+  expect_error("irradiance " + Quote(malformed) + " --points " + Quote(pts),
+               {"malformed.obj:4:", "malformed face"});
+  const std::string nan = d.Write("nan.obj", "v 0 0 1\nv 0 1 1\nv nan 0 1\nf 1 2 3\n");
+  expect_error("irradiance " + Quote(nan) + " --points " + Quote(pts),
+               {"nan.obj:3:", "not finite"});
+  const std::string bent = d.Write("bent.obj", "v 0 0 1\nv 1 0 1\nv 1 1 1.2\nv 0 1 1\nf 1 2 3 4\n");
+  expect_error("irradiance " + Quote(bent) + " --points " + Quote(pts),
+               {"bent.obj:5:", "face 0", "not planar"});
+  const auto bad_points = [&](const std::string& name, const std::string& text,
+                              const std::string& why) {
+    const std::string p = d.Write(name, text);
+    expect_error("irradiance " + Quote(good) + " --points " + Quote(p), {p, why});
+  };
+  bad_points("syntax.json", "[{\"p\":[0,0,0],\"n\":[0,0,1]", "invalid JSON");
+  bad_points("object.json", "{\"p\":[0,0,0]}", "expected an array");
+  bad_points("missing_n.json", "[{\"p\":[0,0,0]}]", "point 0: missing \"n\"");
+  bad_points("short_p.json", "[{\"p\":[0,0,0],\"n\":[0,0,1]},{\"p\":[0,0],\"n\":[0,0,1]}]",
+             "point 1: \"p\" must be an array of 3 numbers");
+  bad_points("zero_n.json", "[{\"p\":[0,0,0],\"n\":[0,0,0]}]", "point 0: \"n\" is zero");
+  bad_points("string.json", "[{\"p\":[0,\"a\",0],\"n\":[0,0,1]}]", "must be an array of 3 numbers");
+  bad_points("key.json", "[{\"p\":[0,0,0],\"n\":[0,0,1],\"normal\":1}]", "unknown key");
+  bad_points("huge.json", "[{\"p\":[0,0,1e400],\"n\":[0,0,1]}]", "");
+  expect_error("irradiance " + Quote(good) + " --points " + Quote(d.Path("none.json")),
+               {"none.json", "cannot open"});
+  expect_error("irradiance " + Quote(good) + " --points " + Quote(pts) + " --bogus", {"--bogus"});
+  expect_error("irradiance " + Quote(good), {"--points"});
+  // Good input works, and --help documents --direct.
+  EXPECT_EQ(RunCli(d, "irradiance " + Quote(good) + " --points " + Quote(pts)).code, 0);
+  const Result help = RunCli(d, "irradiance --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("without --direct"), std::string::npos) << help.out;
+}
+
+}  // namespace
+}  // namespace nusselt::localpass

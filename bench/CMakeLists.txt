@@ -12,8 +12,9 @@ add_executable(nusselt-bench
   src/orient_bench.cc
   src/plane_side_bench.cc
   src/implicit_side_bench.cc
-  src/compare_along_arc_bench.cc)
-target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases CGAL::CGAL
+  src/compare_along_arc_bench.cc
+  src/clip_bench.cc)
+target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases nusselt_verify_nef CGAL::CGAL
                                             benchmark::benchmark)
 nusselt_target_options(nusselt-bench)
 
@@ -28,4 +29,6 @@ if(NUSSELT_BUILD_TESTS)
   # Google Benchmark 1.7 takes --benchmark_min_time as seconds (a plain double).
   add_test(NAME bench_smoke
            COMMAND nusselt-bench --benchmark_filter=orient/filtered/R --benchmark_min_time=0.01)
+  add_test(NAME bench_clip_smoke
+           COMMAND nusselt-bench --benchmark_filter=clip_intersection/.*/4 --benchmark_min_time=0.01)
 endif()

@@ -2,7 +2,7 @@
 # generators, and the nusselt-verify tool. Built only when CGAL is found (see the top level).
 
 # Seeded case generators (cases.h). No CGAL: bench/ links this too.
-add_library(nusselt_verify_cases STATIC src/cases.cc)
+add_library(nusselt_verify_cases STATIC src/cases.cc src/clip_cases.cc)
 target_include_directories(nusselt_verify_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nusselt_verify_cases PUBLIC nusselt::robust)
 nusselt_target_options(nusselt_verify_cases)
@@ -12,12 +12,18 @@ add_library(nusselt_verify_reference STATIC src/reference.cc)
 target_link_libraries(nusselt_verify_reference PUBLIC nusselt_verify_cases PRIVATE CGAL::CGAL)
 nusselt_target_options(nusselt_verify_reference)
 
+# Nef_polyhedron_S2 reference for the boolean operations of hemisphere/boolean.h (nef_check.h
+# names no CGAL type; bench/ links this too).
+add_library(nusselt_verify_nef STATIC src/nef_check.cc)
+target_link_libraries(nusselt_verify_nef PUBLIC nusselt_verify_cases nusselt::hemisphere PRIVATE CGAL::CGAL)
+nusselt_target_options(nusselt_verify_nef)
+
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-add_executable(nusselt-verify src/main.cc src/predicate_campaign.cc)
-target_link_libraries(nusselt-verify PRIVATE nusselt_verify_reference nusselt_verify_cases
+add_executable(nusselt-verify src/main.cc src/predicate_campaign.cc src/clip_campaign.cc)
+target_link_libraries(nusselt-verify PRIVATE nusselt_verify_reference nusselt_verify_cases nusselt_verify_nef
                                              CLI11::CLI11 nlohmann_json::nlohmann_json
                                              Threads::Threads)
 nusselt_target_options(nusselt-verify)
@@ -37,6 +43,15 @@ if(NUSSELT_BUILD_TESTS)
                      --out ${CMAKE_CURRENT_BINARY_DIR}/verify-out)
     set_tests_properties(verify_predicates_cli_${cls} PROPERTIES TIMEOUT 300)
   endforeach()
+  # Boolean operations against Nef_polyhedron_S2 on a few pairs of every class (Nef_S2 needs
+  # milliseconds per operation; the >= 10,000-pair campaign is run by hand, see clip_campaign.h).
+  add_test(NAME verify_clip_cli
+           COMMAND nusselt-verify clip --pairs 12 --seed 1 --no-progress
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/verify-out)
+  set_tests_properties(verify_clip_cli PROPERTIES TIMEOUT 300)
+  add_test(NAME verify_clip_cli_bad_class
+           COMMAND sh -c "\"$1\" clip --pairs 1 --class nope; test $? -eq 2" sh
+                   $<TARGET_FILE:nusselt-verify>)
   # A bad class is a usage error (exit status 2, not 0).
   add_test(NAME verify_predicates_cli_bad_class
            COMMAND sh -c "\"$1\" predicates --cases 10 --class Q; test $? -eq 2" sh

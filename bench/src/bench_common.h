@@ -96,5 +96,6 @@ void RegisterOrientBenchmarks();
 void RegisterPlaneSideBenchmarks();
 void RegisterImplicitSideBenchmarks();
 void RegisterCompareAlongArcBenchmarks();
+void RegisterClipBenchmarks();  // clip_intersection/<ours|cgal_nef>/<k> (clip_bench.cc)
 
 }  // namespace nusselt::bench

@@ -12,6 +12,8 @@
 //                               Orientation_3 (orient only: it has no exact constructions);
 //   class           R, D, Z, X: the input classes of verify/src/cases.h.
 // All implementations of one predicate and class run on the same kCases inputs (bench_common.h).
+// clip_intersection/<ours|cgal_nef>/<k> times the intersection of two convex k-gons
+// (clip_bench.cc).
 // filtered and exact benchmarks carry counters share_{triage,shortcut,refine,expansion,gmp}: the
 // fraction of the cases each stage resolved.
 //
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   RegisterPlaneSideBenchmarks();
   RegisterImplicitSideBenchmarks();
   RegisterCompareAlongArcBenchmarks();
+  RegisterClipBenchmarks();
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

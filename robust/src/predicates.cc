@@ -237,7 +237,10 @@ Decided ImplicitSideExact(const Vec3& x, const GreatCircle& c1, const GreatCircl
 // ---- Public predicates ----
 
 namespace internal {
-inline Sign SignOfCertain(double v) { return static_cast<Sign>(int{v > 0.0} - int{v < 0.0}); }
+// v != 0 (certain triage): the sign bit alone decides, without comparisons.
+inline Sign SignOfCertain(double v) {
+  return static_cast<Sign>(1 - 2 * static_cast<int>(std::signbit(v)));
+}
 }  // namespace internal
 
 namespace {

@@ -3,11 +3,15 @@
 //   nusselt-verify predicates --cases N --seed S --class R|D|Z|X
 //                             [--predicate orient|plane_side|implicit_side|compare_along_arc|all]
 //                             [--out DIR] [--threads T] [--no-progress]
+//   nusselt-verify clip --pairs N --seed S [--class C] [--out DIR] [--threads T] [--no-progress]
+//                  C: convex, nonconvex, shared_edge, shared_vertex, collinear, containment,
+//                     horizon, near_degenerate (default: all)
 //
-// prints one JSON object on stdout (see predicate_campaign.h). Exit status: 0 when every case
-// agrees with the exact reference, 1 on any disagreement (the first one of each predicate is
-// written to DIR/disagreement-<pred>-<class>-<seed>-<index>.txt, named on stderr), 2 on a bad
-// command line, 3 when a file cannot be written. Later subcommands (fuzz, replay) join here.
+// Each prints one JSON object on stdout (see predicate_campaign.h, clip_campaign.h). Exit
+// status: 0 when every case agrees with the exact reference, 1 on any disagreement (the first one
+// of each predicate or class is written to DIR/disagreement-<pred>-<class>-<seed>-<index>.txt or
+// DIR/clip-disagreement-<class>-<seed>-<index>.txt, named on stderr), 2 on a bad command line,
+// 3 when a file cannot be written. Later subcommands (fuzz, replay) join here.
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -15,8 +19,10 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "cases.h"
+#include "clip_campaign.h"
 #include "predicate_campaign.h"
 
 namespace {
@@ -58,6 +64,28 @@ int main(int argc, char** argv) {
   predicates->add_flag("--no-progress", no_progress,
                        "no progress line on stderr (drawn only when stderr is a terminal)");
 
+  ClipCampaignOptions clip_options;
+  std::string clip_class = "all";
+  std::string clip_out = ".";
+  bool clip_no_progress = false;
+  std::vector<std::string> clip_class_names{"all"};
+  for (ClipClass c : kAllClipClasses) clip_class_names.push_back(ClipClassName(c));
+  CLI::App* clip = app.add_subcommand(
+      "clip",
+      "intersection, difference and union of generated spherical polygon pairs against CGAL "
+      "Nef_polyhedron_S2 (topology and area)");
+  clip->add_option("--pairs", clip_options.pairs, "pairs per class")->capture_default_str();
+  clip->add_option("--seed", clip_options.seed, "generator seed")->capture_default_str();
+  clip->add_option("--class", clip_class, "pair class")
+      ->check(CLI::IsMember(clip_class_names))
+      ->capture_default_str();
+  clip->add_option("--out", clip_out, "directory for disagreement files")->capture_default_str();
+  clip->add_option("--threads", clip_options.threads, "worker threads")
+      ->check(CLI::Range(1u, 256u))
+      ->capture_default_str();
+  clip->add_flag("--no-progress", clip_no_progress,
+                 "no progress line on stderr (drawn only when stderr is a terminal)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -73,6 +101,23 @@ int main(int argc, char** argv) {
     CampaignResult result = RunPredicateCampaign(options);
     try {
       for (const auto& path : WriteDisagreementFiles(result)) {
+        std::cerr << "nusselt-verify: disagreement written to " << path.string() << "\n";
+      }
+    } catch (const std::exception& e) {
+      std::cout << ToJson(result).dump(2) << std::endl;
+      std::cerr << "nusselt-verify: " << e.what() << "\n";
+      return kExitIo;
+    }
+    std::cout << ToJson(result).dump(2) << std::endl;
+    return result.disagreements() == 0 ? 0 : kExitDisagreement;
+  }
+  if (clip->parsed()) {
+    if (clip_class != "all") clip_options.classes = {*ParseClipClass(clip_class)};
+    clip_options.out_dir = clip_out;
+    clip_options.progress = !clip_no_progress;
+    ClipCampaignResult result = RunClipCampaign(clip_options);
+    try {
+      for (const auto& path : WriteClipDisagreementFiles(result)) {
         std::cerr << "nusselt-verify: disagreement written to " << path.string() << "\n";
       }
     } catch (const std::exception& e) {

@@ -13,8 +13,9 @@ add_executable(nusselt-bench
   src/plane_side_bench.cc
   src/implicit_side_bench.cc
   src/compare_along_arc_bench.cc
-  src/clip_bench.cc)
-target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases nusselt_verify_nef CGAL::CGAL
+  src/clip_bench.cc
+  src/irradiance_bench.cc)
+target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases nusselt_verify_nef nusselt::hemisphere CGAL::CGAL
                                             benchmark::benchmark)
 nusselt_target_options(nusselt-bench)
 

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   RegisterImplicitSideBenchmarks();
   RegisterCompareAlongArcBenchmarks();
   RegisterClipBenchmarks();
+  RegisterIrradianceBenchmarks();
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -1,0 +1,127 @@
+// irradiance_bruteforce/<scene>: exact irradiance at one point by brute force over all faces
+// (hemisphere::Irradiance: 3D BSP order, exact projection, spherical coverage BSP, eq. 3-4).
+// Scenes are generated here, deterministically, so the benchmark needs no files:
+//   room3k  a 6 x 4 x 3 room whose walls are split into 20 x 20 patches, furnished with 20 boxes
+//           of 24 patches (some through each other and through the floor) and one emitting
+//           ceiling panel: 2,881 faces;
+//   room300 the same with 6 x 6 patches per wall and 5 boxes: 337 faces.
+// Each iteration evaluates the next of 64 points (inside the room, outside the boxes, random
+// normals), so every call is a different point.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "bench_common.h"
+#include "nusselt/hemisphere/irradiance.h"
+
+namespace nusselt::bench {
+namespace {
+
+using hemisphere::SceneFace;
+using robust::Vec3;
+
+struct Rng {
+  std::uint64_t s;
+  double Next() {  // splitmix64 -> [0, 1)
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1p-53;
+  }
+};
+
+// Box [lo, hi], faces split into n x n patches, facing inward or outward.
+void AddBox(std::vector<SceneFace>& faces, const Vec3& lo, const Vec3& hi, bool inward, int n) {
+  const Vec3 d = hi - lo;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      Vec3 origin = lo;
+      origin[axis] = side ? hi[axis] : lo[axis];
+      Vec3 u(0.0), v(0.0);
+      u[a1] = d[a1] / n;
+      v[a2] = d[a2] / n;
+      const bool flip = (side == 0) != inward;  // u x v points along +axis
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const Vec3 a = origin + double(i) * u + double(j) * v;
+          SceneFace f;
+          f.id = static_cast<int>(faces.size());
+          f.vertices = flip ? std::vector<Vec3>{a, a + v, a + u + v, a + u}
+                            : std::vector<Vec3>{a, a + u, a + u + v, a + v};
+          faces.push_back(f);
+        }
+      }
+    }
+  }
+}
+
+struct BenchScene {
+  std::vector<SceneFace> faces;
+  std::vector<std::pair<Vec3, Vec3>> points;
+};
+
+BenchScene Room(int wall_patches, int boxes) {
+  BenchScene s;
+  Rng rng{12345};
+  const Vec3 room(6.0, 4.0, 3.0);
+  AddBox(s.faces, Vec3(0.0), room, true, wall_patches);
+  std::vector<std::pair<Vec3, Vec3>> solids;
+  for (int b = 0; b < boxes; ++b) {
+    const Vec3 lo(0.2 + 5.0 * rng.Next(), 0.2 + 3.2 * rng.Next(), -0.2 + 2.0 * rng.Next());
+    const Vec3 size(0.1 + 0.6 * rng.Next(), 0.1 + 0.6 * rng.Next(), 0.1 + 0.8 * rng.Next());
+    AddBox(s.faces, lo, lo + size, false, 2);
+    solids.push_back({lo, lo + size});
+  }
+  SceneFace light;
+  light.id = static_cast<int>(s.faces.size());
+  light.vertices = {Vec3(2.5, 1.5, 2.99), Vec3(2.5, 2.5, 2.99), Vec3(3.5, 2.5, 2.99),
+                    Vec3(3.5, 1.5, 2.99)};  // facing down
+  light.radiosity = Vec3(17.0, 12.0, 4.0);
+  s.faces.push_back(light);
+  while (s.points.size() < 64) {
+    const Vec3 p(0.05 + 5.9 * rng.Next(), 0.05 + 3.9 * rng.Next(), 0.05 + 2.8 * rng.Next());
+    bool inside = false;
+    for (const auto& [lo, hi] : solids) {
+      inside |=
+          p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
+    }
+    if (inside) continue;
+    const Vec3 n(2.0 * rng.Next() - 1.0, 2.0 * rng.Next() - 1.0, 2.0 * rng.Next() - 1.0);
+    s.points.push_back({p, n});
+  }
+  return s;
+}
+
+void Irradiance(benchmark::State& state, int wall_patches, int boxes) {
+  BenchScene s = Room(wall_patches, boxes);
+  const std::size_t faces = s.faces.size();
+  const hemisphere::ExactScene scene(std::move(s.faces));
+  std::size_t i = 0, projected = 0, calls = 0;
+  for ([[maybe_unused]] auto _ : state) {
+    const auto& [p, n] = s.points[i];
+    const hemisphere::PointIrradiance r = hemisphere::Irradiance(scene, p, n);
+    benchmark::DoNotOptimize(r.H);
+    projected += r.patches_projected;
+    ++calls;
+    i = (i + 1) % s.points.size();
+  }
+  state.counters["faces"] = static_cast<double>(faces);
+  state.counters["pieces"] = static_cast<double>(scene.piece_count());
+  state.counters["patches_projected"] =
+      calls ? static_cast<double>(projected) / static_cast<double>(calls) : 0.0;
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
+}  // namespace
+
+void RegisterIrradianceBenchmarks() {
+  benchmark::RegisterBenchmark("irradiance_bruteforce/room3k", [](benchmark::State& st) {
+    Irradiance(st, 20, 20);
+  })->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("irradiance_bruteforce/room300", [](benchmark::State& st) {
+    Irradiance(st, 6, 5);
+  })->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace nusselt::bench

@@ -96,7 +96,7 @@ void RegisterOrientBenchmarks();
 void RegisterPlaneSideBenchmarks();
 void RegisterImplicitSideBenchmarks();
 void RegisterCompareAlongArcBenchmarks();
-void RegisterClipBenchmarks();  // clip_intersection/<ours|cgal_nef>/<k> (clip_bench.cc)
+void RegisterClipBenchmarks();        // clip_intersection/<ours|cgal_nef>/<k> (clip_bench.cc)
 void RegisterIrradianceBenchmarks();  // irradiance_bruteforce/<scene> (irradiance_bench.cc)
 
 }  // namespace nusselt::bench

@@ -273,7 +273,7 @@ Status ClassifyAt(const Geometry& g, const SphericalVertex& d, const GreatCircle
 // proper crossing of an edge of o with c); the open arc from p to z does not meet the boundary,
 // so p is where the direction from z back to p is (ClassifyAt). If c meets no boundary at all it
 // lies entirely inside or outside o, and since o lies in a closed hemisphere it is outside.
-Location Walk(const Geometry& g, const OnCircle& p, const GreatCircle& c, const Region& o) {
+Location Walk(const Geometry& g, const OnCircle& p, const GreatCircle& c, std::span<const Loop> o) {
   std::optional<OnCircle> best;
   int best_half = 0;  // 0: in (0, pi) ahead of p, 1: at pi (-p), 2: in (pi, 2 pi)
   const auto consider = [&](const OnCircle& q) {
@@ -285,7 +285,7 @@ Location Walk(const Geometry& g, const OnCircle& p, const GreatCircle& c, const 
     }
   };
   std::vector<Sign> sides;
-  for (const Loop& l : o.loops) {
+  for (const Loop& l : o) {
     const std::size_t n = l.size();
     sides.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -306,7 +306,7 @@ Location Walk(const Geometry& g, const OnCircle& p, const GreatCircle& c, const 
   }
   if (!best) return Location::kOutside;
   std::vector<Ray> rays;
-  for (const Loop& l : o.loops) {
+  for (const Loop& l : o) {
     const std::size_t n = l.size();
     for (std::size_t i = 0; i < n; ++i) {
       const GreatCircle& e = l.edges[i];
@@ -327,19 +327,32 @@ Location Walk(const Geometry& g, const OnCircle& p, const GreatCircle& c, const 
 }
 
 // The overlay of the boundaries of two regions, split at every mutual contact.
+//
+// One Overlay per thread is reused by every operation (Boolean): Run clears its vectors but keeps
+// their capacity, so an operation allocates only its result. Nothing survives between runs but
+// capacity (the input pointers it keeps are not used after Select).
 class Overlay {
  public:
+  Overlay() : g_(Vec3(0.0)) {}
   // merge_b: also identify coincident vertices of b among themselves (needed when b's arcs are
   // kept reversed, see MergeCoincident).
-  Overlay(const Vec3& x, const Region& a, const Region& b, bool merge_b) : g_(x), in_{&a, &b} {
+  void Run(const Vec3& x, const Region& a, const Region& b, bool merge_b) {
+    g_ = Geometry(x);
+    in_[0] = &a;
+    in_[1] = &b;
     const std::size_t na = a.vertex_count(), nb = b.vertex_count();
     for (int r = 0; r < 2; ++r) {
-      vertex_[r].reserve(r == 0 ? na : nb);
-      edges_[r].reserve(r == 0 ? na : nb);
+      vertex_[r].clear();
+      edges_[r].clear();
+      loops_[r].clear();
     }
-    nodes_.reserve(2 * (na + nb));
-    parent_.reserve(2 * (na + nb));
-    arcs_.reserve(3 * (na + nb));
+    nodes_.clear();
+    parent_.clear();
+    crossings_.clear();
+    starts_.clear();
+    splits_.clear();
+    arcs_.clear();
+    starts_.reserve(na + nb);  // Start() hands out references: no reallocation
     for (int r = 0; r < 2; ++r) Flatten(r);
     ComputeSides();
     FindCrossings();
@@ -351,16 +364,28 @@ class Overlay {
     Classify(1);
   }
 
-  Region Select(BooleanOp op) const;
+  Region Select(BooleanOp op);
 
  private:
   struct Edge {
     int loop = 0;          // index into loops_[region]
     int fv = 0, tv = 0;    // flattened indices of the start and end vertices
     int from = 0, to = 0;  // their nodes
-    GreatCircle c = GreatCircle::Plane(Vec3(0.0));
-    std::optional<OnCircle> start;  // the start vertex on c (computed when needed)
-    std::vector<OnCircle> splits;   // contact points strictly inside the edge
+    const GreatCircle* c = nullptr;
+    int start = -1;  // index into starts_ of the start vertex on c (when needed)
+  };
+  // A contact point strictly inside edge `edge` of region `region`.
+  struct Split {
+    int region, edge;
+    OnCircle at;
+  };
+  struct Crossing {
+    int i, j, se;
+  };
+  struct Kept {
+    int from, to;
+    GreatCircle c;
+    int key;  // the input edge it is a piece of
   };
   struct Arc {
     int region, edge;
@@ -375,10 +400,14 @@ class Overlay {
   const SphericalVertex& Vertex(int r, int i) const { return *vertex_[r][i]; }
   const OnCircle& Start(int r, int e) {
     Edge& ed = edges_[r][e];
-    if (!ed.start) ed.start = g_.Make(Vertex(r, ed.fv), ed.c, ed.from);
-    return *ed.start;
+    if (ed.start < 0) {
+      ed.start = static_cast<int>(starts_.size());
+      starts_.push_back(g_.Make(Vertex(r, ed.fv), *ed.c, ed.from));
+    }
+    return starts_[ed.start];
   }
-  int NewNode(const SphericalVertex& v) {
+  // v must outlive the overlay (an input vertex, or an element of crossings_).
+  int NewNode(const SphericalVertex* v) {
     nodes_.push_back(v);
     parent_.push_back(static_cast<int>(parent_.size()));
     return static_cast<int>(nodes_.size()) - 1;
@@ -394,18 +423,19 @@ class Overlay {
     if (b < a) std::swap(a, b);
     parent_[b] = a;
     // Prefer an explicit representative: later predicates on it are cheaper.
-    if (!nodes_[a].is_explicit && nodes_[b].is_explicit) nodes_[a] = nodes_[b];
+    if (!nodes_[a]->is_explicit && nodes_[b]->is_explicit) nodes_[a] = nodes_[b];
   }
   // Side of vertex i of region r w.r.t. the circle of edge j of the other region. For b's
   // vertices all are computed up front; for a's only those FindCrossings needs (kUnknown else).
   static constexpr signed char kUnknown = 2;
+  // (Stored edge by edge: the sides of all vertices of r w.r.t. one edge are contiguous.)
   signed char& SideSlot(int r, int i, int j) {
-    return side_[r][static_cast<std::size_t>(i) * edges_[1 - r].size() + j];
+    return side_[r][static_cast<std::size_t>(j) * vertex_[r].size() + i];
   }
   int SideOf(int r, int i, int j) {
     signed char& s = SideSlot(r, i, j);
     if (s == kUnknown)
-      s = static_cast<signed char>(ToInt(g_.Side(Vertex(r, i), edges_[1 - r][j].c)));
+      s = static_cast<signed char>(ToInt(g_.Side(Vertex(r, i), *edges_[1 - r][j].c)));
     return s;
   }
 
@@ -420,12 +450,21 @@ class Overlay {
   void RaysAt(int node, int region, std::vector<Ray>* rays) const;
 
   Geometry g_;
-  const Region* in_[2];
+  const Region* in_[2] = {nullptr, nullptr};
   std::vector<const SphericalVertex*> vertex_[2];
   std::vector<Edge> edges_[2];
   std::vector<LoopRange> loops_[2];
   std::vector<signed char> side_[2];
-  std::vector<SphericalVertex> nodes_;
+  std::vector<const SphericalVertex*> nodes_;  // a representative of each node
+  std::vector<SphericalVertex> crossings_;     // the implicit vertices of proper crossings
+  std::vector<OnCircle> starts_;
+  std::vector<Split> splits_;
+  std::vector<Crossing> found_;
+  std::vector<Ray> rays_;
+  std::vector<Kept> kept_;
+  Adjacency outs_;
+  std::vector<char> used_;
+  std::vector<int> seq_;
   std::vector<int> parent_;
   std::vector<Arc> arcs_;
   Adjacency out_, in_arcs_;     // arcs leaving / arriving per node
@@ -447,14 +486,14 @@ void Overlay::Flatten(int r) {
     loops_[r].push_back(range);
     for (int i = 0; i < n; ++i) {
       vertex_[r].push_back(&l.vertices[i]);
-      NewNode(l.vertices[i]);
+      NewNode(&l.vertices[i]);
     }
     for (int i = 0; i < n; ++i) {
       Edge e;
       e.loop = loop;
       e.fv = base + i;
       e.tv = base + (i + 1) % n;
-      e.c = l.edges[i];
+      e.c = &l.edges[i];
       edges_[r].push_back(std::move(e));
     }
   }
@@ -473,9 +512,9 @@ void Overlay::ComputeSides() {
   side_[0].assign(vertex_[0].size() * edges_[1].size(), kUnknown);
   side_[1].resize(vertex_[1].size() * edges_[0].size());
   std::size_t k = 0;
-  for (std::size_t i = 0; i < vertex_[1].size(); ++i) {
-    for (const Edge& e : edges_[0]) {
-      side_[1][k++] = static_cast<signed char>(ToInt(g_.Side(*vertex_[1][i], e.c)));
+  for (const Edge& e : edges_[0]) {
+    for (const SphericalVertex* v : vertex_[1]) {
+      side_[1][k++] = static_cast<signed char>(ToInt(g_.Side(*v, *e.c)));
     }
   }
 }
@@ -492,6 +531,8 @@ void Overlay::ComputeSides() {
 // of f, or f crosses e's circle at u (it meets that circle nowhere else); in each case f is not
 // strictly on one side, so side(u, f) is known.
 void Overlay::FindCrossings() {
+  std::vector<Crossing>& found = found_;
+  found.clear();
   for (std::size_t i = 0; i < edges_[0].size(); ++i) {
     for (std::size_t j = 0; j < edges_[1].size(); ++j) {
       Edge& e = edges_[0][i];
@@ -505,12 +546,19 @@ void Overlay::FindCrossings() {
       const int se = e0 > 0 ? 1 : -1;
       const int sf = f0 > 0 ? 1 : -1;
       if (se != -sf) continue;  // the arcs reach antipodal points of the two circles
-      const SphericalVertex v = SphericalVertex::Implicit(e.c, f.c, se);
-      const int node = NewNode(v);
-      // tau on e: (n_f x n_e) . se (n_e x n_f) has sign -se; on f: (n_e x n_f) . v has sign se.
-      e.splits.push_back(OnCircle{v, f.c, SignOf(-se), node});
-      f.splits.push_back(OnCircle{v, e.c, SignOf(se), node});
+      found.push_back(Crossing{static_cast<int>(i), static_cast<int>(j), se});
     }
+  }
+  crossings_.reserve(found.size());  // nodes_ point into it: no reallocation
+  for (const Crossing& k : found) {
+    Edge& e = edges_[0][k.i];
+    Edge& f = edges_[1][k.j];
+    crossings_.push_back(SphericalVertex::Implicit(*e.c, *f.c, k.se));
+    const SphericalVertex& v = crossings_.back();
+    const int node = NewNode(&v);
+    // tau on e: (n_f x n_e) . se (n_e x n_f) has sign -se; on f: (n_e x n_f) . v has sign se.
+    splits_.push_back(Split{0, k.i, OnCircle{v, *f.c, SignOf(-k.se), node}});
+    splits_.push_back(Split{1, k.j, OnCircle{v, *e.c, SignOf(k.se), node}});
   }
 }
 
@@ -520,14 +568,16 @@ void Overlay::FindVertexContacts() {
   const int nodes_a = static_cast<int>(vertex_[0].size());
   for (int r = 0; r < 2; ++r) {
     const int o = 1 - r;
+    const std::size_t nv = vertex_[o].size();
     for (std::size_t i = 0; i < edges_[r].size(); ++i) {
-      for (std::size_t j = 0; j < vertex_[o].size(); ++j) {
+      const signed char* row = side_[o].data() + i * nv;  // vertices of o w.r.t. edge i of r
+      for (std::size_t j = 0; j < nv; ++j) {
         // (an unknown side of a vertex of a is not zero, see FindCrossings)
-        if (SideSlot(o, static_cast<int>(j), static_cast<int>(i)) != 0) continue;
+        if (row[j] != 0) continue;
         const int node = static_cast<int>(j) + (o == 1 ? nodes_a : 0);
         const OnCircle& u = Start(r, static_cast<int>(i));
         Edge& e = edges_[r][i];
-        OnCircle w = g_.Make(Vertex(o, static_cast<int>(j)), e.c, node);
+        OnCircle w = g_.Make(Vertex(o, static_cast<int>(j)), *e.c, node);
         switch (g_.Position(u, w, Vertex(r, e.tv))) {
           case Pos::kStart:
             Unite(e.from, node);
@@ -536,7 +586,7 @@ void Overlay::FindVertexContacts() {
             Unite(e.to, node);
             break;
           case Pos::kInterior:
-            e.splits.push_back(std::move(w));
+            splits_.push_back(Split{r, static_cast<int>(i), std::move(w)});
             break;
           case Pos::kOutside:
             break;
@@ -558,9 +608,9 @@ void Overlay::MergeCoincident(int r) {
       const Edge& e = edges_[r][i];
       if (static_cast<int>(j) == e.fv || static_cast<int>(j) == e.tv) continue;
       const SphericalVertex& w = Vertex(r, static_cast<int>(j));
-      if (g_.Side(w, e.c) != Sign::Zero) continue;
+      if (g_.Side(w, *e.c) != Sign::Zero) continue;
       const OnCircle& u = Start(r, static_cast<int>(i));
-      const OnCircle wc = g_.Make(w, edges_[r][i].c, -1);
+      const OnCircle wc = g_.Make(w, *edges_[r][i].c, -1);
       if (g_.Position(u, wc, Vertex(r, edges_[r][i].tv)) == Pos::kStart) {
         Unite(edges_[r][i].from, base + static_cast<int>(j));
       }
@@ -571,21 +621,30 @@ void Overlay::MergeCoincident(int r) {
 // Orders each edge's contact points along it (all lie in its open arc, shorter than pi, so "b is
 // less than pi ahead of a" is a strict order) and cuts the edge into arcs.
 void Overlay::SplitEdges() {
+  // By region, then edge (the flattened order of the loops), then along the edge.
+  std::sort(splits_.begin(), splits_.end(), [&](const Split& p, const Split& q) {
+    if (p.region != q.region) return p.region < q.region;
+    if (p.edge != q.edge) return p.edge < q.edge;
+    return g_.Ahead(p.at, q.at.v) > 0;
+  });
+  std::size_t next = 0;
   for (int r = 0; r < 2; ++r) {
     for (LoopRange& range : loops_[r]) {
       range.first_arc = static_cast<int>(arcs_.size());
       for (int ei = range.first_edge; ei < range.first_edge + range.edges; ++ei) {
-        Edge& e = edges_[r][ei];
-        std::sort(e.splits.begin(), e.splits.end(),
-                  [&](const OnCircle& p, const OnCircle& q) { return g_.Ahead(p, q.v) > 0; });
+        const Edge& e = edges_[r][ei];
         int prev = e.from;
-        for (std::size_t k = 0; k < e.splits.size(); ++k) {
-          if (k > 0 && g_.Ahead(e.splits[k - 1], e.splits[k].v) == 0) {
-            Unite(e.splits[k - 1].node, e.splits[k].node);  // the same point twice
+        const OnCircle* last = nullptr;
+        for (; next < splits_.size() && splits_[next].region == r && splits_[next].edge == ei;
+             ++next) {
+          const OnCircle& at = splits_[next].at;
+          if (last && g_.Ahead(*last, at.v) == 0) {
+            Unite(last->node, at.node);  // the same point twice
             continue;
           }
-          arcs_.push_back(Arc{r, ei, prev, e.splits[k].node});
-          prev = e.splits[k].node;
+          arcs_.push_back(Arc{r, ei, prev, at.node});
+          prev = at.node;
+          last = &at;
         }
         arcs_.push_back(Arc{r, ei, prev, e.to});
       }
@@ -612,11 +671,11 @@ void Overlay::Connect() {
 void Overlay::RaysAt(int node, int region, std::vector<Ray>* rays) const {
   rays->clear();
   for (int k : out_[node]) {
-    if (arcs_[k].region == region) rays->push_back(Ray{edges_[region][arcs_[k].edge].c, true});
+    if (arcs_[k].region == region) rays->push_back(Ray{*edges_[region][arcs_[k].edge].c, true});
   }
   for (int k : in_arcs_[node]) {
     if (arcs_[k].region == region) {
-      rays->push_back(Ray{Reversed(edges_[region][arcs_[k].edge].c), false});
+      rays->push_back(Ray{Reversed(*edges_[region][arcs_[k].edge].c), false});
     }
   }
 }
@@ -626,25 +685,25 @@ void Overlay::RaysAt(int node, int region, std::vector<Ray>* rays) const {
 // on the whole loop) by a walk.
 void Overlay::Classify(int r) {
   const int o = 1 - r;
-  std::vector<Ray> rays;
+  std::vector<Ray>& rays = rays_;
   for (std::size_t li = 0; li < loops_[r].size(); ++li) {
     const LoopRange& range = loops_[r][li];
     int known = -1;
     for (int k = range.first_arc; k < range.first_arc + range.arcs; ++k) {
       Arc& a = arcs_[k];
-      const GreatCircle& c = edges_[r][a.edge].c;
+      const GreatCircle& c = *edges_[r][a.edge].c;
       if (touch_[o][a.from]) {
         RaysAt(a.from, o, &rays);
-        a.status = ClassifyAt(g_, nodes_[a.from], c, true, rays);
+        a.status = ClassifyAt(g_, *nodes_[a.from], c, true, rays);
       } else if (touch_[o][a.to]) {
         RaysAt(a.to, o, &rays);
-        a.status = ClassifyAt(g_, nodes_[a.to], Reversed(c), false, rays);
+        a.status = ClassifyAt(g_, *nodes_[a.to], Reversed(c), false, rays);
       }
       if (a.status != Status::kUnknown && known < 0) known = k;
     }
     if (known < 0) {
       const OnCircle& p = Start(r, range.first_edge);
-      const Location at = Walk(g_, p, edges_[r][range.first_edge].c, *in_[o]);
+      const Location at = Walk(g_, p, *edges_[r][range.first_edge].c, in_[o]->loops);
       const Status st = at == Location::kInside ? Status::kInside : Status::kOutside;
       for (int k = range.first_arc; k < range.first_arc + range.arcs; ++k) arcs_[k].status = st;
       continue;
@@ -661,17 +720,12 @@ void Overlay::Classify(int r) {
   }
 }
 
-Region Overlay::Select(BooleanOp op) const {
-  struct Kept {
-    int from, to;
-    GreatCircle c;
-    int key;  // the input edge it is a piece of
-  };
-  std::vector<Kept> kept;
-  kept.reserve(arcs_.size());
+Region Overlay::Select(BooleanOp op) {
+  std::vector<Kept>& kept = kept_;
+  kept.clear();
   const int edges_a = static_cast<int>(edges_[0].size());
   for (const Arc& a : arcs_) {
-    const GreatCircle& c = edges_[a.region][a.edge].c;
+    const GreatCircle& c = *edges_[a.region][a.edge].c;
     const int key = a.region * edges_a + a.edge;
     bool keep = false, reverse = false;
     switch (op) {
@@ -697,12 +751,13 @@ Region Overlay::Select(BooleanOp op) const {
     }
   }
 
-  Adjacency outs;
+  Adjacency& outs = outs_;
   outs.Build(nodes_.size(), kept.size(), [&](std::size_t k) { return kept[k].from; });
 
   Region result;
-  std::vector<char> used(kept.size(), 0);
-  std::vector<int> seq;
+  std::vector<char>& used = used_;
+  used.assign(kept.size(), 0);
+  std::vector<int>& seq = seq_;
   for (std::size_t k0 = 0; k0 < kept.size(); ++k0) {
     if (used[k0]) continue;
     seq.assign(1, static_cast<int>(k0));
@@ -718,7 +773,7 @@ Region Overlay::Select(BooleanOp op) const {
       if (candidates.size() > 1) {
         // The next edge clockwise: the leaving edge with the largest counter-clockwise angle from
         // the incoming edge's back direction.
-        const SphericalVertex& d = nodes_[q];
+        const SphericalVertex& d = *nodes_[q];
         const GreatCircle back = Reversed(kept[cur].c);
         int next_q = g_.Quadrant(d, back, kept[next].c);
         for (std::size_t i = 1; i < candidates.size(); ++i) {
@@ -741,11 +796,13 @@ Region Overlay::Select(BooleanOp op) const {
     // Re-join consecutive pieces of one input edge where nothing else meets the split point.
     Loop loop;
     const std::size_t n = seq.size();
+    loop.vertices.reserve(n);
+    loop.edges.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
       const Kept& k = kept[seq[i]];
       const Kept& prev = kept[seq[(i + n - 1) % n]];
       if (prev.key == k.key && outs[k.from].size() == 1) continue;
-      loop.vertices.push_back(nodes_[k.from]);
+      loop.vertices.push_back(*nodes_[k.from]);
       loop.edges.push_back(k.c);
     }
     if (loop.size() < 3) {
@@ -831,7 +888,9 @@ Region Boolean(const Vec3& x, const Region& a, const Region& b, BooleanOp op) {
         return a.empty() ? b : a;
     }
   }
-  return Overlay(x, a, b, op == BooleanOp::kDifference).Select(op);
+  thread_local Overlay overlay;
+  overlay.Run(x, a, b, op == BooleanOp::kDifference);
+  return overlay.Select(op);
 }
 
 Region Intersection(const Vec3& x, const Region& a, const Region& b) {
@@ -858,7 +917,7 @@ Location Locate(const Vec3& x, const Region& r, const SphericalVertex& q) {
     }
   }
   const GreatCircle c = g.CircleThrough(q);
-  return Walk(g, g.Make(q, c, -1), c, r);
+  return Walk(g, g.Make(q, c, -1), c, r.loops);
 }
 
 double SolidAngle(const Vec3& x, const Region& r, const Vec3& n) {
@@ -877,12 +936,33 @@ PolygonMeasure Measure(const Vec3& x, const Region& r, const Vec3& n) {
   return sum;
 }
 
+// A loop of a valid region in the closed hemisphere of n bounds a hole exactly when the region
+// to its left (the loop alone, by the left rule) contains the points below the horizon. Test one:
+// on a circle c through a vertex of the loop (not the horizon), the implicit point of c and a
+// coordinate plane that lies strictly below the horizon; c meets the loop, so the walk along it
+// ends on the loop (the "no contact" case, which needs a region in a hemisphere, cannot occur).
 RegionTopology Topology(const Vec3& x, const Region& r, const Vec3& n) {
+  const Geometry g(x);
+  const GreatCircle h = GreatCircle::Plane(n);
   RegionTopology t;
   for (const Loop& l : r.loops) {
-    const double s = SolidAngle(std::span<const Vec3>(l.Directions(x)), n);
-    if (s > 0) ++t.pieces;
-    if (s < 0) ++t.holes;
+    if (l.size() == 0) continue;
+    GreatCircle c = g.CircleThrough(l.vertices[0]);
+    if (g.Coplanar(c, h)) c = g.Transverse(l.vertices[0], h);  // the vertex is on the horizon
+    std::optional<SphericalVertex> below;
+    for (int k = 0; k < 3 && !below; ++k) {
+      const SphericalVertex p = SphericalVertex::Implicit(c, Axis(k), 1);
+      const Sign s = g.Side(p, h);
+      if (s != Sign::Zero)
+        below = SphericalVertex::Implicit(c, Axis(k), s == Sign::Positive ? -1 : 1);
+    }
+    if (!below) throw Error(ErrorCode::kDegenerateInput, "Topology: degenerate circle");
+    const Location at = Walk(g, g.Make(*below, c, -1), c, std::span<const Loop>(&l, 1));
+    if (at == Location::kInside) {
+      ++t.holes;
+    } else {
+      ++t.pieces;
+    }
   }
   return t;
 }

@@ -578,6 +578,20 @@ TEST(BooleanTest, NearlyDegenerate) {
   EXPECT_GT(Area(o.i), 0.0);
 }
 
+TEST(BooleanTest, TopologyOfSliversIsExact) {
+  // A triangle one ulp high: its rounded solid angle may have either sign, its topology not.
+  const Region sliver = Poly({P(0, 0), P(2, 0), Nudge(P(1, 0), 1, 9.0)});
+  ASSERT_TRUE(Valid(sliver));
+  EXPECT_EQ(Topo(sliver).pieces, 1);
+  EXPECT_EQ(Topo(sliver).holes, 0);
+  const Region ring = Difference(kX, Rect(-1, -1, 3, 3), sliver);
+  ASSERT_TRUE(Valid(ring));
+  EXPECT_EQ(Topo(ring).pieces, 1);
+  EXPECT_EQ(Topo(ring).holes, 1);
+  EXPECT_EQ(Topo(HemisphereRegion(kN)).pieces, 1);
+  EXPECT_EQ(Topo(Difference(kX, HemisphereRegion(kN), Rect(0, 0, 1, 1))).holes, 1);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Randomised: star polygons, chains of operations, the convex clipper as a reference.
 

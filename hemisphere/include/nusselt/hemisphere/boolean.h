@@ -163,7 +163,10 @@ Location Locate(const Vec3& x, const Region& r, const SphericalVertex& q);
 double SolidAngle(const Vec3& x, const Region& r, const Vec3& n);
 PolygonMeasure Measure(const Vec3& x, const Region& r, const Vec3& n);
 
-// Counts of loops with positive (pieces: outer boundaries) and negative (holes) solid angle.
+// Counts of outer boundaries (pieces: faces; loops bounding a face on their left and not
+// containing the directions below the horizon of n) and of holes (loops that do), decided
+// exactly (a point-location walk), not from the sign of a rounded area, so slivers of any width
+// count right. r must lie in the closed hemisphere of n.
 struct RegionTopology {
   int pieces = 0;
   int holes = 0;

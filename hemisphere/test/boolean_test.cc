@@ -592,6 +592,33 @@ TEST(BooleanTest, TopologyOfSliversIsExact) {
   EXPECT_EQ(Topo(Difference(kX, HemisphereRegion(kN), Rect(0, 0, 1, 1))).holes, 1);
 }
 
+TEST(BooleanTest, SubnormalOffsetsKeepTopologyExact) {
+  // From `nusselt-verify clip` (near_degenerate, seed 1, pair 7283, before that class stopped
+  // moving zero coordinates into subnormals): an edge of b lies on the line of an edge of a up to
+  // subnormal offsets, so the two circles cross at a point only exact arithmetic can place. The
+  // decisions stay exact (valid outputs, right topology); the rounded direction of that crossing,
+  // and so the measured area, need not be accurate (boolean.h, Measurement).
+  const Vec3 x(-0x1.cp+0, 0x1p+1, -0x1p+0);
+  const Region a = RegionFromPoints(
+      std::vector<Vec3>{Vec3(-0x1.98p+1, 0x1.3p+0, 0x0p+0), Vec3(-0x1.7p+1, 0x1p-1, 0x0p+0),
+                        Vec3(-0x1.ep+0, 0x1.4p-1, 0x0p+0), Vec3(-0x1.1p+0, 0x1.9p+1, 0x0p+0),
+                        Vec3(-0x1.ep+2, 0x1.6p+2, 0x1.8p+1)});
+  const Region b = RegionFromPoints(
+      std::vector<Vec3>{Vec3(-0x1.dc00000000003p+1, 0x1.9p-1, 0x0.0000000000002p-1022),
+                        Vec3(-0x1.1cp+2, -0x1.98p+1, 0x1.0000000000002p+0),
+                        Vec3(-0x1.5cp+1, 0x1.4p-3, 0x0.0000000000003p-1022),
+                        Vec3(-0x1.acp+1, 0x1.88p+0, -0x0.0000000000003p-1022)});
+  for (BooleanOp op : {BooleanOp::kIntersection, BooleanOp::kDifference, BooleanOp::kUnion}) {
+    const Region r = Boolean(x, a, b, op);
+    std::string why;
+    EXPECT_TRUE(IsValid(x, r, &why)) << why;
+    const RegionTopology t = Topology(x, r, kN);
+    EXPECT_EQ(t.pieces, 1);  // as Nef_polyhedron_S2 finds (the intersection is a sliver)
+    EXPECT_EQ(t.holes, 0);
+  }
+  EXPECT_EQ(Topology(x, Difference(x, b, a), kN).pieces, 1);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Randomised: star polygons, chains of operations, the convex clipper as a reference.
 

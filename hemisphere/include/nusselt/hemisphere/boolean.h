@@ -97,7 +97,7 @@
 //
 // Cost: O(nA nB) predicate calls for the contacts plus O(k log k) per edge with k contacts; no
 // exact number ever grows with the number of chained operations. Measured (bench/, two
-// overlapping random convex 8-gons): about 5 us per intersection.
+// overlapping random convex 8-gons): about 3 us per intersection (Nef_polyhedron_S2: 35 ms).
 #pragma once
 
 #include <span>
@@ -159,7 +159,11 @@ Location Locate(const Vec3& x, const Region& r, const SphericalVertex& q);
 // Signed sums over the loops of form_factor.h's SolidAngle / FormFactor (holes, being clockwise,
 // count negative), n the normal of the hemisphere the region lies in. For a valid region this is
 // its solid angle (steradians) and form factor, with the accuracy stated in form_factor.h per
-// loop.
+// loop, on the vertex directions of SphericalVertex::Direction. An implicit vertex's direction
+// is robust::ImplicitDirection, accurate for coordinates within [2^-120, 2^120] (or zero): an
+// implicit vertex of two circles that differ only below that resolution (input points moved by
+// subnormal amounts off a common plane) can be measured far from its true place, so such a
+// result's measured area can be wrong although its topology (decided exactly) is right.
 double SolidAngle(const Vec3& x, const Region& r, const Vec3& n);
 PolygonMeasure Measure(const Vec3& x, const Region& r, const Vec3& n);
 

@@ -54,6 +54,46 @@ std::vector<std::vector<Vec3>> CutPieces(const std::vector<Vec3>& v) {
 
 }  // namespace
 
+PlaneSplit SplitByPlane(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
+                        const Vec3& p2) {
+  // Crossing points rounded once: p = a + t (b - a) with t = oa / (oa - ob) from the (double)
+  // orientation values of the endpoints. The plane normal (p1 - p0) x (p2 - p0) is the accurately
+  // rounded CircleNormal: the plain double cross product loses its direction for a nearly
+  // collinear splitter triple (relative error eps / sin of its smallest angle), which can put
+  // crossing points visibly off the exact plane that Orient classifies against, so that pieces
+  // reach across it and the front-to-back order fails (seen with sliver splitters: 2e-6 of the
+  // hemisphere credited to a hidden face). oa and ob have opposite signs, so oa - ob does not
+  // cancel.
+  PlaneSplit out;
+  out.sides.resize(polygon.size());
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    out.sides[i] = robust::Orient(p0, p1, p2, polygon[i]);
+  }
+  const std::vector<Sign>& s = out.sides;
+  const Vec3 normal = robust::CircleNormal(p0, robust::GreatCircle::Edge(p1, p2));
+  const auto value = [&](const Vec3& q) {
+    const Vec3 e = q - p0;
+    return normal.x * e.x + normal.y * e.y + normal.z * e.z;
+  };
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const std::size_t j = (i + 1) % polygon.size();
+    if (s[i] != Sign::Negative) out.front.push_back(polygon[i]);
+    if (s[i] != Sign::Positive) out.back.push_back(polygon[i]);
+    if ((s[i] == Sign::Positive && s[j] == Sign::Negative) ||
+        (s[i] == Sign::Negative && s[j] == Sign::Positive)) {
+      const double oa = value(polygon[i]), ob = value(polygon[j]);
+      double tt = oa / (oa - ob);
+      if (!(tt > 0.0)) tt = 0.0;  // the signs are exact; clamp rounded magnitudes
+      if (tt > 1.0) tt = 1.0;
+      const Vec3 q = polygon[i] + tt * (polygon[j] - polygon[i]);
+      out.front.push_back(q);
+      out.back.push_back(q);
+      ++out.crossings;
+    }
+  }
+  return out;
+}
+
 PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
   std::vector<int> ids;
   for (ScenePolygon& p : polygons) {
@@ -146,37 +186,11 @@ int PolygonBsp::Build(std::vector<int> ids) {
     } else if (!pos) {
       back.push_back(id);
     } else {
-      // Split by the base plane; crossing points rounded once: p = a + t (b - a) with
-      // t = oa / (oa - ob) from the (double) orientation values of the endpoints. The plane
-      // normal (p1 - p0) x (p2 - p0) is the accurately rounded CircleNormal: the plain double
-      // cross product loses its direction for a nearly collinear splitter triple (relative error
-      // eps / sin of its smallest angle), which can put crossing points visibly off the exact
-      // plane that Orient classifies against, so that pieces reach across it and the
-      // front-to-back order fails (seen with sliver splitters: 2e-6 of the hemisphere credited
-      // to a hidden face). oa and ob have opposite signs, so oa - ob does not cancel.
+      // Split by the base plane (SplitByPlane, polygon_bsp.h).
       ++splits_;
-      const Vec3 normal =
-          robust::CircleNormal(node.p0, robust::GreatCircle::Edge(node.p1, node.p2));
-      const auto value = [&](const Vec3& q) {
-        const Vec3 e = q - node.p0;
-        return normal.x * e.x + normal.y * e.y + normal.z * e.z;
-      };
-      std::vector<Vec3> pv, nv;
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        const std::size_t j = (i + 1) % v.size();
-        if (s[i] != Sign::Negative) pv.push_back(v[i]);
-        if (s[i] != Sign::Positive) nv.push_back(v[i]);
-        if ((s[i] == Sign::Positive && s[j] == Sign::Negative) ||
-            (s[i] == Sign::Negative && s[j] == Sign::Positive)) {
-          const double oa = value(v[i]), ob = value(v[j]);
-          double tt = oa / (oa - ob);
-          if (!(tt > 0.0)) tt = 0.0;  // the signs are exact; clamp rounded magnitudes
-          if (tt > 1.0) tt = 1.0;
-          const Vec3 q = v[i] + tt * (v[j] - v[i]);
-          pv.push_back(q);
-          nv.push_back(q);
-        }
-      }
+      PlaneSplit split = SplitByPlane(v, node.p0, node.p1, node.p2);
+      std::vector<Vec3>& pv = split.front;
+      std::vector<Vec3>& nv = split.back;
       const int pid = static_cast<int>(pieces_.size());
       pieces_.push_back(ScenePolygon{pv, pieces_[id].id});
       pieces_.push_back(ScenePolygon{nv, pieces_[id].id});

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "nusselt/robust/predicates.h"
@@ -24,6 +25,33 @@ struct ScenePolygon {
   std::vector<Vec3> vertices;  // convex, planar, counter-clockwise seen from the front
   int id;                      // caller's id (e.g. the OBJ face index), kept by every piece
 };
+
+// The split of a polygon by the plane through p0, p1, p2 that PolygonBsp's build uses.
+struct PlaneSplit {
+  std::vector<Vec3> front;          // the part on the positive side (with vertices on the plane)
+  std::vector<Vec3> back;           // the part on the negative side (with vertices on the plane)
+  std::vector<robust::Sign> sides;  // Orient(p0, p1, p2, polygon[i]) for every input vertex
+  std::size_t crossings = 0;        // edges with strictly opposite end sides (one point each)
+};
+
+// Splits `polygon` (any vertex count, in order; nothing is checked) by the plane through p0, p1,
+// p2, oriented by Orient: its positive side is where (p1 - p0) x (p2 - p0) points.
+//   - sides[i] is the exact sign Orient(p0, p1, p2, polygon[i]);
+//   - front lists, in input order starting at polygon[0], every vertex with sides[i] >= 0 and,
+//     right after vertex i, the crossing point of edge (i, i + 1) when its end sides are strictly
+//     opposite (Positive / Negative); back likewise with sides[i] <= 0 and the same crossing
+//     points. A vertex on the plane goes to both; a polygon entirely on one side gives the other
+//     list only its vertices on the plane (possibly none).
+//   - each crossing point is rounded once: q = a + t (b - a), a = polygon[i], b = polygon[i + 1],
+//     t = oa / (oa - ob) clamped to [0, 1], where oa = n . (a - p0), ob = n . (b - p0) are
+//     evaluated in double with n the accurately rounded normal robust::CircleNormal(p0,
+//     Edge(p1, p2)) (constructions.h). q is a measurement, not an exact point: it can lie a few
+//     ulps off the exact plane, on either side (verify/src/fuzz_reference.h states and checks a
+//     rigorous bound on its distance from the exact crossing).
+// The plane must be non-degenerate (p0, p1, p2 not collinear) for the sides to mean anything;
+// with a degenerate plane every side is Zero and both lists are the polygon.
+PlaneSplit SplitByPlane(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
+                        const Vec3& p2);
 
 class PolygonBsp {
  public:

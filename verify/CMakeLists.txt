@@ -18,6 +18,24 @@ add_library(nusselt_verify_nef STATIC src/nef_check.cc)
 target_link_libraries(nusselt_verify_nef PUBLIC nusselt_verify_cases nusselt::hemisphere PRIVATE CGAL::CGAL)
 nusselt_target_options(nusselt_verify_nef)
 
+# Exact references for the irradiance fuzz campaign (fuzz_reference.h names no CGAL or MPFR type):
+# lone emitter, parallel rectangles, plane split against CGAL's exact kernel. MPFR through the
+# pkg-config prefix NUSSELT_MPFR (MPFR would clash with CGAL's FindMPFR); imported targets are
+# per directory, so it is looked up here too (pkg-config answers from its cache).
+if(NOT TARGET PkgConfig::NUSSELT_MPFR)
+  pkg_check_modules(NUSSELT_MPFR REQUIRED IMPORTED_TARGET mpfr)
+endif()
+add_library(nusselt_verify_fuzzref STATIC src/fuzz_reference.cc)
+target_link_libraries(nusselt_verify_fuzzref PUBLIC nusselt_verify_cases nusselt::hemisphere
+                                             PRIVATE CGAL::CGAL PkgConfig::NUSSELT_MPFR)
+nusselt_target_options(nusselt_verify_fuzzref)
+if(NUSSELT_BUILD_TESTS)
+  add_executable(nusselt_verify_fuzzref_test test/fuzz_reference_test.cc)
+  target_link_libraries(nusselt_verify_fuzzref_test PRIVATE nusselt_verify_fuzzref GTest::gtest_main)
+  nusselt_target_options(nusselt_verify_fuzzref_test)
+  gtest_discover_tests(nusselt_verify_fuzzref_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)

@@ -1,0 +1,703 @@
+// verify/src/fuzz_reference.cc — exact references for the fuzz campaign (see fuzz_reference.h).
+//
+// Exact geometry in CGAL::Gmpq rationals (and CGAL's exact kernel for the orientation signs),
+// transcendental measures in MPFR with 256 bits from the exact rationals. None of hemisphere/'s
+// geometry or measurement code is called; only the PlaneSplit value type is shared.
+#include "fuzz_reference.h"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Gmpq.h>
+#include <gmp.h>
+#include <mpfr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
+
+#include "nusselt/robust/error.h"
+
+namespace nusselt::verify {
+namespace {
+
+using Q = CGAL::Gmpq;
+using robust::Sign;
+
+constexpr double kEps = 0x1p-53;
+constexpr double kTiny = 0x1p-1074;  // the smallest subnormal
+
+// ---- exact rational vectors --------------------------------------------------------------------
+
+struct QV {
+  Q x, y, z;
+};
+QV Exact(const Vec3& v) { return {Q(v.x), Q(v.y), Q(v.z)}; }
+QV Sub(const QV& a, const QV& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+QV Add(const QV& a, const QV& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+QV Scale(const Q& s, const QV& a) { return {s * a.x, s * a.y, s * a.z}; }
+QV Cross(const QV& a, const QV& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+Q Dot(const QV& a, const QV& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+const Q& At(const QV& a, int k) { return k == 0 ? a.x : (k == 1 ? a.y : a.z); }
+int SignOf(const Q& q) {
+  return CGAL::sign(q) == CGAL::POSITIVE ? 1 : (CGAL::sign(q) == CGAL::NEGATIVE ? -1 : 0);
+}
+
+// The exact vector area 1/2 sum v_i x v_{i+1} (times 2: the factor is irrelevant for the checks
+// below, which compare vector areas computed the same way; tolerances are scaled to match).
+QV TwiceVectorArea(const std::vector<QV>& v) {
+  QV s{Q(0), Q(0), Q(0)};
+  for (std::size_t i = 0; i < v.size(); ++i) s = Add(s, Cross(v[i], v[(i + 1) % v.size()]));
+  return s;
+}
+
+bool Finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::string Format(double d) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", d);
+  return buf;
+}
+std::string Format(const Vec3& v) {
+  return "(" + Format(v.x) + ", " + Format(v.y) + ", " + Format(v.z) + ")";
+}
+std::string Format(std::span<const Vec3> p) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < p.size(); ++i) s += (i ? ", " : "") + Format(p[i]);
+  return s + "]";
+}
+
+// ---- MPFR, 256 bits ----------------------------------------------------------------------------
+
+constexpr mpfr_prec_t kPrec = 256;
+
+class Mp {
+ public:
+  Mp() {
+    mpfr_init2(v_, kPrec);
+    mpfr_set_zero(v_, 1);
+  }
+  explicit Mp(const Q& q) {
+    mpfr_init2(v_, kPrec);
+    mpfr_set_q(v_, q.mpq(), MPFR_RNDN);
+  }
+  Mp(const Mp& o) {
+    mpfr_init2(v_, kPrec);
+    mpfr_set(v_, o.v_, MPFR_RNDN);
+  }
+  Mp& operator=(const Mp& o) {
+    if (this != &o) mpfr_set(v_, o.v_, MPFR_RNDN);
+    return *this;
+  }
+  ~Mp() { mpfr_clear(v_); }
+  mpfr_ptr get() { return v_; }
+  mpfr_srcptr get() const { return v_; }
+  double Double() const { return mpfr_get_d(v_, MPFR_RNDN); }
+
+ private:
+  mpfr_t v_;
+};
+
+Mp operator+(const Mp& a, const Mp& b) {
+  Mp r;
+  mpfr_add(r.get(), a.get(), b.get(), MPFR_RNDN);
+  return r;
+}
+Mp operator-(const Mp& a, const Mp& b) {
+  Mp r;
+  mpfr_sub(r.get(), a.get(), b.get(), MPFR_RNDN);
+  return r;
+}
+Mp operator*(const Mp& a, const Mp& b) {
+  Mp r;
+  mpfr_mul(r.get(), a.get(), b.get(), MPFR_RNDN);
+  return r;
+}
+Mp operator/(const Mp& a, const Mp& b) {
+  Mp r;
+  mpfr_div(r.get(), a.get(), b.get(), MPFR_RNDN);
+  return r;
+}
+Mp Sqrt(const Mp& a) {
+  Mp r;
+  mpfr_sqrt(r.get(), a.get(), MPFR_RNDN);
+  return r;
+}
+Mp Atan(const Mp& a) {
+  Mp r;
+  mpfr_atan(r.get(), a.get(), MPFR_RNDN);
+  return r;
+}
+Mp Atan2(const Mp& y, const Mp& x) {
+  Mp r;
+  mpfr_atan2(r.get(), y.get(), x.get(), MPFR_RNDN);
+  return r;
+}
+Mp Abs(const Mp& a) {
+  Mp r;
+  mpfr_abs(r.get(), a.get(), MPFR_RNDN);
+  return r;
+}
+Mp One() {
+  Mp r;
+  mpfr_set_ui(r.get(), 1, MPFR_RNDN);
+  return r;
+}
+Mp TwoPi() {
+  Mp r;
+  mpfr_const_pi(r.get(), MPFR_RNDN);
+  mpfr_mul_ui(r.get(), r.get(), 2, MPFR_RNDN);
+  return r;
+}
+bool IsZero(const Mp& a) { return mpfr_zero_p(a.get()) != 0; }
+
+struct MV {
+  Mp x, y, z;
+};
+MV ToMp(const QV& v) { return {Mp(v.x), Mp(v.y), Mp(v.z)}; }
+MV Cross(const MV& a, const MV& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+Mp Dot(const MV& a, const MV& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+MV Unit(const MV& a) {
+  const Mp l = Sqrt(Dot(a, a));
+  return {a.x / l, a.y / l, a.z / l};
+}
+
+}  // namespace
+
+// ---- 1. Lone emitter ---------------------------------------------------------------------------
+
+LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
+                                          std::span<const Vec3> polygon) {
+  if (!Finite(x) || !Finite(n)) {
+    throw Error(ErrorCode::kNonFiniteInput, "ReferenceLoneEmitter: non-finite x or n");
+  }
+  for (const Vec3& v : polygon) {
+    if (!Finite(v))
+      throw Error(ErrorCode::kNonFiniteInput, "ReferenceLoneEmitter: non-finite vertex");
+  }
+  if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) {
+    throw Error(ErrorCode::kDegenerateInput, "ReferenceLoneEmitter: the normal is zero");
+  }
+  if (polygon.size() < 3) {
+    throw Error(ErrorCode::kDegenerateInput, "ReferenceLoneEmitter: fewer than three vertices");
+  }
+  LoneEmitterReference out;
+  const QV X = Exact(x), N = Exact(n);
+  std::vector<QV> p;
+  for (const Vec3& v : polygon) p.push_back(Exact(v));
+  // Sides: the counter-clockwise normal is the direction of the vector area.
+  const int side = SignOf(Dot(TwiceVectorArea(p), Sub(X, p[0])));
+  out.edge_on = side == 0;
+  out.front = side > 0;
+  if (out.edge_on) return out;
+
+  // The part above the tangent plane, exactly (Sutherland-Hodgman with one plane).
+  std::vector<Q> s;
+  for (const QV& v : p) s.push_back(Dot(N, Sub(v, X)));
+  std::vector<QV> c;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t j = (i + 1) % p.size();
+    const int si = SignOf(s[i]), sj = SignOf(s[j]);
+    if (si >= 0) c.push_back(p[i]);
+    if (si * sj < 0) c.push_back(Add(p[i], Scale(s[i] / (s[i] - s[j]), Sub(p[j], p[i]))));
+  }
+  if (c.size() < 3) return out;
+
+  // Lambert's formula and the solid angle in 256 bits from the exact vertices.
+  std::vector<MV> d;
+  for (const QV& v : c) d.push_back(ToMp(Sub(v, X)));
+  const MV nh = Unit(ToMp(N));
+  Mp ff;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const MV& a = d[i];
+    const MV& b = d[(i + 1) % d.size()];
+    const MV ab = Cross(a, b);
+    const Mp len = Sqrt(Dot(ab, ab));
+    if (IsZero(len)) continue;  // a repeated vertex: no edge
+    const Mp gamma = Atan2(len, Dot(a, b));
+    ff = ff + gamma * Dot(nh, ab) / len;
+  }
+  ff = ff / TwoPi();
+  std::vector<MV> u;
+  for (const MV& v : d) u.push_back(Unit(v));
+  Mp omega;
+  for (std::size_t k = 1; k + 1 < u.size(); ++k) {
+    const MV& a = u[0];
+    const MV& b = u[k];
+    const MV& e = u[k + 1];
+    const Mp det = Dot(a, Cross(b, e));
+    const Mp den = One() + Dot(a, b) + Dot(a, e) + Dot(b, e);
+    const Mp half = Atan2(det, den);
+    omega = omega + half + half;
+  }
+  out.form_factor = Abs(ff).Double();
+  out.solid_angle = Abs(omega).Double();
+  return out;
+}
+
+bool LoneEmitterAgrees(double ours, double reference, std::string* why) {
+  const double tol = kLoneEmitterRelative * std::fabs(reference) + kLoneEmitterAbsolute;
+  const double diff = std::fabs(ours - reference);
+  const bool ok = std::isfinite(ours) && std::isfinite(reference) && diff <= tol;
+  if (!ok && why) {
+    *why = "ours " + Format(ours) + " vs reference " + Format(reference) + ": |difference| " +
+           Format(diff) + " > tolerance " + Format(tol) + " (" + Format(kLoneEmitterRelative) +
+           " * |reference| + " + Format(kLoneEmitterAbsolute) + ")";
+  }
+  return ok;
+}
+
+// ---- 2. Parallel rectangles --------------------------------------------------------------------
+
+namespace {
+
+struct Rect {
+  Q h;               // coordinate along the axis k
+  Q u0, u1, v0, v1;  // along the axes (k + 1) % 3 and (k + 2) % 3, u0 < u1, v0 < v1
+};
+
+bool ParseRect(const std::vector<Vec3>& f, int k, Rect* r, std::string* why) {
+  if (f.size() != 4) {
+    *why = "has " + std::to_string(f.size()) + " vertices, not 4";
+    return false;
+  }
+  const int ku = (k + 1) % 3, kv = (k + 2) % 3;
+  for (const Vec3& v : f) {
+    if (!Finite(v)) {
+      *why = "has a non-finite vertex";
+      return false;
+    }
+    if (v[k] != f[0][k]) {
+      *why = "is not perpendicular to axis " + std::to_string(k);
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Vec3& a = f[i];
+    const Vec3& b = f[(i + 1) % 4];
+    if ((a[ku] != b[ku]) == (a[kv] != b[kv])) {
+      *why = "has an edge that is not parallel to a coordinate axis (or has zero length)";
+      return false;
+    }
+  }
+  const double u0 = std::min({f[0][ku], f[1][ku], f[2][ku], f[3][ku]});
+  const double u1 = std::max({f[0][ku], f[1][ku], f[2][ku], f[3][ku]});
+  const double v0 = std::min({f[0][kv], f[1][kv], f[2][kv], f[3][kv]});
+  const double v1 = std::max({f[0][kv], f[1][kv], f[2][kv], f[3][kv]});
+  for (const double u : {u0, u1}) {
+    for (const double v : {v0, v1}) {
+      const bool present =
+          std::any_of(f.begin(), f.end(), [&](const Vec3& w) { return w[ku] == u && w[kv] == v; });
+      if (!present) {
+        *why = "is not a rectangle (corner missing)";
+        return false;
+      }
+    }
+  }
+  if (!(u0 < u1) || !(v0 < v1)) {
+    *why = "has zero area";
+    return false;
+  }
+  *r = Rect{Q(f[0][k]), Q(u0), Q(u1), Q(v0), Q(v1)};
+  return true;
+}
+
+// 2 pi F(a, b) for the element below a corner of [0, a] x [0, b] at height c (form_factor.h),
+// extended oddly to negative a, b (the formula itself is odd in A and in B).
+Mp TwoPiCornerF(const Q& a, const Q& b, const Q& c) {
+  const Mp A(a / c), B(b / c);
+  const Mp ra = Sqrt(One() + A * A), rb = Sqrt(One() + B * B);
+  return A / ra * Atan(B / ra) + B / rb * Atan(A / rb);
+}
+
+}  // namespace
+
+std::optional<double> ReferenceParallelRectangles(const Vec3& x, const Vec3& n,
+                                                  std::span<const std::vector<Vec3>> faces,
+                                                  std::size_t emitter, std::string* why_not) {
+  std::string scratch;
+  std::string& why = why_not ? *why_not : scratch;
+  if (!Finite(x) || !Finite(n)) {
+    why = "x or n is not finite";
+    return std::nullopt;
+  }
+  int k = -1, nonzero = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (n[i] != 0.0) k = i, ++nonzero;
+  }
+  if (nonzero != 1) {
+    why = "n = " + Format(n) + " is not a non-zero multiple of a coordinate axis";
+    return std::nullopt;
+  }
+  if (emitter >= faces.size()) {
+    why = "emitter index " + std::to_string(emitter) + " out of range (" +
+          std::to_string(faces.size()) + " faces)";
+    return std::nullopt;
+  }
+  const Q up = n[k] > 0.0 ? Q(1) : Q(-1);
+  std::vector<Rect> r(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    std::string w;
+    if (!ParseRect(faces[i], k, &r[i], &w)) {
+      why = "face " + std::to_string(i) + " " + w;
+      return std::nullopt;
+    }
+  }
+  // Coordinates relative to x: heights along n, and (u, v) relative to x's foot point.
+  const int ku = (k + 1) % 3, kv = (k + 2) % 3;
+  const Q xk(x[k]), xu(x[ku]), xv(x[kv]);
+  const Rect& re = r[emitter];
+  const Q ze = up * (re.h - xk);
+  if (SignOf(ze) <= 0) {
+    why = "the emitter's plane is not strictly above x (on the side n points to)";
+    return std::nullopt;
+  }
+  const Rect e{ze, re.u0 - xu, re.u1 - xu, re.v0 - xv, re.v1 - xv};
+  std::vector<Rect> occ;  // projections onto the emitter's plane, clipped to the emitter
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    if (i == emitter) continue;
+    const Q zo = up * (r[i].h - xk);
+    if (zo == ze) {
+      if (r[i].u0 < re.u1 && re.u0 < r[i].u1 && r[i].v0 < re.v1 && re.v0 < r[i].v1) {
+        why = "face " + std::to_string(i) + " lies in the emitter's plane and overlaps it";
+        return std::nullopt;
+      }
+      continue;
+    }
+    if (SignOf(zo) <= 0 || zo > ze) continue;  // cannot hide any part of the emitter
+    const Q s = ze / zo;
+    Rect o{ze, (r[i].u0 - xu) * s, (r[i].u1 - xu) * s, (r[i].v0 - xv) * s, (r[i].v1 - xv) * s};
+    o.u0 = std::max(o.u0, e.u0), o.u1 = std::min(o.u1, e.u1);
+    o.v0 = std::max(o.v0, e.v0), o.v1 = std::min(o.v1, e.v1);
+    if (o.u0 < o.u1 && o.v0 < o.v1) occ.push_back(o);
+  }
+  // The grid of every distinct coordinate; cells are either inside an occluder or outside all.
+  std::vector<Q> us{e.u0, e.u1}, vs{e.v0, e.v1};
+  for (const Rect& o : occ) {
+    us.push_back(o.u0), us.push_back(o.u1);
+    vs.push_back(o.v0), vs.push_back(o.v1);
+  }
+  std::sort(us.begin(), us.end());
+  us.erase(std::unique(us.begin(), us.end()), us.end());
+  std::sort(vs.begin(), vs.end());
+  vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+  const auto hidden = [&](std::size_t i, std::size_t j) {
+    return std::any_of(occ.begin(), occ.end(), [&](const Rect& o) {
+      return o.u0 <= us[i] && us[i + 1] <= o.u1 && o.v0 <= vs[j] && vs[j + 1] <= o.v1;
+    });
+  };
+  Mp sum;
+  for (std::size_t j = 0; j + 1 < vs.size(); ++j) {
+    std::size_t i = 0;
+    while (i + 1 < us.size()) {
+      if (hidden(i, j)) {
+        ++i;
+        continue;
+      }
+      std::size_t end = i + 1;  // the run of visible cells [us[i], us[end]] in row j
+      while (end + 1 < us.size() && !hidden(end, j)) ++end;
+      const Q &x0 = us[i], &x1 = us[end], &y0 = vs[j], &y1 = vs[j + 1];
+      sum = sum + TwoPiCornerF(x1, y1, ze) - TwoPiCornerF(x0, y1, ze) - TwoPiCornerF(x1, y0, ze) +
+            TwoPiCornerF(x0, y0, ze);
+      i = end;
+    }
+  }
+  return (sum / TwoPi()).Double();
+}
+
+// ---- 3. Plane split ----------------------------------------------------------------------------
+//
+// Derivation of the crossing bound (notation of fuzz_reference.h; eps = 2^-53, round to
+// nearest; fl(s) = s (1 + delta), |delta| <= eps, and |fl(s) - s| <= eps |fl(s)|; gradual
+// underflow adds at most 2^-1075 absolute per product or quotient, sums and differences of
+// subnormals are exact). SplitByPlane computes, for the edge a -> b:
+//   (1) n~ = CircleNormal(p0, Edge(p1, p2)): |n~_k - N_k| <= eta_k = 2 eps |N_k| + 2^-100 M_k
+//       (one ulp <= 2 eps |N_k|, plus constructions.h's double-word error; M_k = |u_y w_z| +
+//       |u_z w_y| etc., u = p1 - p0, w = p2 - p0, for coordinates in [2^-120, 2^120] or zero;
+//       outside that range only plain double accuracy, taken as 8 eps M_k);
+//   (2) oa~ = fl(n~ . fl(a - p0)), three products and two sums: with e~ = fl(ea) = ea (1 + d),
+//       |fl(sum n~_k e~_k) - sum n~_k e~_k| <= gamma_3 sum |n~_k| |e~_k|, gamma_3 = 3 eps /
+//       (1 - 3 eps), and n~_k e~_k - N_k ea_k = (n~_k - N_k) e~_k + N_k (e~_k - ea_k), so
+//         |oa~ - A| <= sum eta_k |ea_k| + (1 + 3.0001 (1 + eps)) eps sum (|N_k| + eta_k) |ea_k|
+//                   + 3 * 2^-1075 <= DA;
+//   (3) t_c = oa~ / (oa~ - ob~) exactly: with oa~ = A + alpha, ob~ = B + beta,
+//         t_c - t* = (A beta - B alpha) / ((oa~ - ob~)(A - B)),
+//       so |t_c - t*| <= tau = (|A| DB + |B| DA) / (|A - B| (|A - B| - DA - DB)) when
+//       |A - B| > DA + DB (then oa~ - ob~ != 0); t~ = fl(oa~ / fl(oa~ - ob~)) = t_c (1 + d2) /
+//       (1 + d1) (+ 2^-1075), |t~ - t_c| <= 2.01 eps |t_c| <= 2.01 eps (t* + tau). Clamping to
+//       [0, 1] (NaN to 0) cannot move t~ away from t* in [0, 1], and leaves it in [0, 1], so
+//         |t - t*| <= dt = min(max(t*, 1 - t*), tau + 2.01 eps (t* + tau) + 2^-1074);
+//   (4) q_k = fl(a_k + fl(t fl(b_k - a_k))): fl(b_k - a_k) = d_k (1 + d3), the product adds
+//       (1 + d4), so a_k + fl(t d~_k) - (a_k + t d_k) is at most (2 eps + eps^2) t |d_k| +
+//       2^-1075 <= 2.01 eps |d_k| + 2^-1075 (t <= 1); the last sum adds eps |q_k|; and
+//       a_k + t d_k - P*_k = (t - t*) d_k. Altogether
+//         |q_k - P*_k| <= dt |d_k| + 2.01 eps |d_k| + eps |q_k| + 2^-1074.
+// The bound is evaluated in double from the exact quantities (each rounded to nearest, relative
+// error <= eps) with a few dozen roundings, so it is inflated by (1 + 2^-20); the gap
+// |A - B| - DA - DB is used only when it exceeds 2^-26 |A - B| (so its rounding stays below
+// 2^-26 relative), else tau counts as infinite. Underflow in the evaluation of the bound can
+// only make it smaller (a stricter check, never a missed error).
+//
+// Area conservation: replacing one rounded crossing point q~ = P* + delta of a closed chain by
+// P* changes its (twice) vector area sum v_i x v_{i+1} by exactly delta x (next - prev) (prev and
+// next its neighbours in the chain, in their current state), of norm <= |delta| (|next - prev|),
+// and |next - prev| <= |next~ - prev~| + |beta_prev| + |beta_next| whichever of them were already
+// replaced, beta the bound vector of a crossing (0 for an input vertex). Replacing every crossing
+// of front and back one by one gives front* and back*, the exact split, whose total (twice)
+// vector area is VA2(polygon) + R exactly: an exact crossing lies on its edge, so a -> P* -> b
+// has the vector area of a -> b, and the chords between crossings close a polygon of exact
+// crossing points, R, which is zero when there are two crossings (the chord is traversed once in
+// each direction) or when the polygon is exactly planar (the crossings are collinear). Hence
+//   |VA2(front) + VA2(back) - VA2(polygon) - R| <= T = sum over crossings of both chains of
+//       |beta_c| (|next~ - prev~| + |beta_prev| + |beta_next|),
+// evaluated in double and inflated like the crossing bound.
+
+namespace {
+
+using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+
+double Norm(const Vec3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+
+struct CrossingBound {
+  Vec3 beta;  // per-coordinate bound on |q - P*|
+  QV exact;   // P*
+};
+
+// The exact crossing P* of the edge a -> b (strictly opposite sides) and the bound of the
+// derivation above for a crossing point computed from it (q is needed for the eps |q_k| term).
+CrossingBound BoundFor(const QV& N, const Vec3& mag_n, const Vec3& eta, const Vec3& p0,
+                       const Vec3& a, const Vec3& b, const Vec3& q) {
+  const QV P0 = Exact(p0), Aq = Exact(a), Bq = Exact(b);
+  const QV ea = Sub(Aq, P0), eb = Sub(Bq, P0);
+  const Q A = Dot(N, ea), B = Dot(N, eb);
+  const Q ts = A / (A - B);
+  CrossingBound out;
+  out.exact = Add(Aq, Scale(ts, Sub(Bq, Aq)));
+  const auto delta = [&](const QV& e) {
+    double s1 = 0.0, s2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double ek = std::fabs(CGAL::to_double(At(e, k)));
+      s1 += eta[k] * ek;
+      s2 += (mag_n[k] + eta[k]) * ek;
+    }
+    return s1 + 4.01 * kEps * s2 + 4.0 * kTiny;
+  };
+  const double da = delta(ea), db = delta(eb);
+  const double fa = std::fabs(CGAL::to_double(A)), fb = std::fabs(CGAL::to_double(B));
+  const double fd = std::fabs(CGAL::to_double(A - B));
+  const double t = CGAL::to_double(ts);
+  const double trivial = std::max(t, 1.0 - t);
+  double dt = trivial;
+  const double gap = fd - da - db;
+  if (gap > 0x1p-26 * fd) {
+    const double tau = (fa * db + fb * da) / (fd * gap);
+    dt = std::min(trivial, tau + 2.01 * kEps * (t + tau) + kTiny);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double dk = std::fabs(b[k] - a[k]);
+    out.beta[k] = (dt * dk + 2.01 * kEps * dk + kEps * std::fabs(q[k]) + kTiny) * (1.0 + 0x1p-20);
+  }
+  return out;
+}
+
+bool InAccurateRange(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+  for (const Vec3* v : {&p0, &p1, &p2}) {
+    for (int k = 0; k < 3; ++k) {
+      const double a = std::fabs((*v)[k]);
+      if (a != 0.0 && (a < 0x1p-120 || a > 0x1p120)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
+                                 const Vec3& p2, const hemisphere::PlaneSplit& ours) {
+  SplitCheck out;
+  const std::string inputs = " [polygon " + Format(polygon) + ", plane " + Format(p0) + ", " +
+                             Format(p1) + ", " + Format(p2) + "]";
+  const auto fail = [&](const std::string& what) {
+    out.agrees = false;
+    out.detail = what + inputs;
+    return out;
+  };
+  const std::size_t m = polygon.size();
+  if (!Finite(p0) || !Finite(p1) || !Finite(p2)) return fail("non-finite plane point");
+  for (const Vec3& v : polygon) {
+    if (!Finite(v)) return fail("non-finite polygon vertex");
+  }
+  // Sides, by CGAL's exact kernel; the same signs from the exact normal below (a self-check of
+  // the reference's own algebra, which the crossing points use).
+  const Epeck::Point_3 e0(p0.x, p0.y, p0.z), e1(p1.x, p1.y, p1.z), e2(p2.x, p2.y, p2.z);
+  const QV P0 = Exact(p0);
+  const QV U = Sub(Exact(p1), P0), W = Sub(Exact(p2), P0);
+  const QV N = Cross(U, W);
+  if (ours.sides.size() != m) {
+    return fail("sides has " + std::to_string(ours.sides.size()) + " entries for " +
+                std::to_string(m) + " vertices");
+  }
+  std::vector<Sign> side(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const CGAL::Orientation o =
+        CGAL::orientation(e0, e1, e2, Epeck::Point_3(polygon[i].x, polygon[i].y, polygon[i].z));
+    side[i] =
+        o == CGAL::POSITIVE ? Sign::Positive : (o == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero);
+    if (static_cast<int>(side[i]) != SignOf(Dot(N, Sub(Exact(polygon[i]), P0)))) {
+      return fail("internal: CGAL::orientation disagrees with the exact normal at vertex " +
+                  std::to_string(i));
+    }
+    if (ours.sides[i] != side[i]) {
+      return fail("side of vertex " + std::to_string(i) + " " + Format(polygon[i]) + ": ours " +
+                  robust::SignName(ours.sides[i]) + ", CGAL " + robust::SignName(side[i]));
+    }
+  }
+  std::size_t crossings = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const int si = static_cast<int>(side[i]), sj = static_cast<int>(side[(i + 1) % m]);
+    if (si * sj < 0) ++crossings;
+  }
+  if (ours.crossings != crossings) {
+    return fail("crossings: ours " + std::to_string(ours.crossings) + ", exact " +
+                std::to_string(crossings));
+  }
+
+  // CircleNormal's accuracy (constructions.h), from the exact normal.
+  const bool accurate = InAccurateRange(p0, p1, p2);
+  Vec3 mag_n, eta;
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const double mk = std::fabs(CGAL::to_double(At(U, a) * At(W, b))) +
+                      std::fabs(CGAL::to_double(At(U, b) * At(W, a)));
+    mag_n[k] = std::fabs(CGAL::to_double(At(N, k)));
+    eta[k] = 2.0 * kEps * mag_n[k] + (accurate ? 0x1p-100 : 8.0 * kEps) * mk + kTiny;
+  }
+
+  // The expected chains: input vertex i (crossing = false) or the crossing of edge (i, i+1).
+  struct Slot {
+    bool crossing;
+    std::size_t i;
+  };
+  QV va_residual{Q(0), Q(0), Q(0)};  // VA2(front*) + VA2(back*)
+  QV va_ours{Q(0), Q(0), Q(0)};      // VA2(front) + VA2(back)
+  double tol = 0.0;
+  for (const int keep : {1, -1}) {
+    const std::vector<Vec3>& list = keep > 0 ? ours.front : ours.back;
+    const char* name = keep > 0 ? "front" : "back";
+    std::vector<Slot> slots;
+    for (std::size_t i = 0; i < m; ++i) {
+      const int si = static_cast<int>(side[i]), sj = static_cast<int>(side[(i + 1) % m]);
+      if (si * keep >= 0) slots.push_back({false, i});
+      if (si * sj < 0) slots.push_back({true, i});
+    }
+    const std::size_t l = slots.size();
+    if (list.size() != l) {
+      return fail(std::string(name) + " has " + std::to_string(list.size()) +
+                  " vertices, expected " + std::to_string(l));
+    }
+    if (l == 0) continue;
+    // Try rotations (0 first: SplitByPlane starts at vertex 0); report rotation 0's first
+    // mismatch when none matches.
+    std::string first_mismatch;
+    std::vector<CrossingBound> bounds(l);
+    std::size_t matched = l;
+    double worst = 0.0;
+    for (std::size_t r = 0; r < l && matched == l; ++r) {
+      bool ok = true;
+      double w = 0.0;
+      for (std::size_t p = 0; p < l && ok; ++p) {
+        const Slot& s = slots[(p + r) % l];
+        const Vec3& q = list[p];
+        if (!s.crossing) {
+          ok = q == polygon[s.i];
+          if (!ok && r == 0) {
+            first_mismatch = std::string(name) + "[" + std::to_string(p) + "] = " + Format(q) +
+                             ", expected input vertex " + std::to_string(s.i) + " " +
+                             Format(polygon[s.i]);
+          }
+          continue;
+        }
+        const std::size_t j = (s.i + 1) % m;
+        if (!Finite(q)) {
+          ok = false;
+          if (r == 0)
+            first_mismatch = std::string(name) + "[" + std::to_string(p) + "] is not finite";
+          continue;
+        }
+        CrossingBound cb = BoundFor(N, mag_n, eta, p0, polygon[s.i], polygon[j], q);
+        for (int k = 0; k < 3 && ok; ++k) {
+          const double err = std::fabs(CGAL::to_double(Q(q[k]) - At(cb.exact, k)));
+          const double ratio = cb.beta[k] > 0.0
+                                   ? err / cb.beta[k]
+                                   : (err > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+          w = std::max(w, ratio);
+          if (!(ratio <= 1.0)) {
+            ok = false;
+            if (r == 0) {
+              first_mismatch = std::string(name) + "[" + std::to_string(p) + "] = " + Format(q) +
+                               ", crossing of edge " + std::to_string(s.i) + " -> " +
+                               std::to_string(j) + ": coordinate " + std::to_string(k) +
+                               " off the exact crossing by " + Format(err) + " > bound " +
+                               Format(cb.beta[k]) + " (ratio " + Format(ratio) + ")";
+            }
+          }
+        }
+        bounds[p] = std::move(cb);
+      }
+      if (ok) matched = r, worst = w;
+    }
+    if (matched == l) {
+      return fail(first_mismatch.empty() ? std::string(name) + ": no rotation matches"
+                                         : first_mismatch);
+    }
+    out.worst_error_over_bound = std::max(out.worst_error_over_bound, worst);
+    // Area bookkeeping on the matched chain.
+    std::vector<QV> chain_ours, chain_exact;
+    for (std::size_t p = 0; p < l; ++p) {
+      const Slot& s = slots[(p + matched) % l];
+      chain_ours.push_back(Exact(list[p]));
+      chain_exact.push_back(s.crossing ? bounds[p].exact : Exact(list[p]));
+    }
+    va_ours = Add(va_ours, TwiceVectorArea(chain_ours));
+    va_residual = Add(va_residual, TwiceVectorArea(chain_exact));
+    for (std::size_t p = 0; p < l; ++p) {
+      if (!slots[(p + matched) % l].crossing) continue;
+      const std::size_t pp = (p + l - 1) % l, pn = (p + 1) % l;
+      const auto beta_norm = [&](std::size_t i) {
+        return slots[(i + matched) % l].crossing ? Norm(bounds[i].beta) : 0.0;
+      };
+      tol += Norm(bounds[p].beta) * (Norm(list[pn] - list[pp]) + beta_norm(pp) + beta_norm(pn));
+    }
+  }
+  // R = VA2(front*) + VA2(back*) - VA2(polygon), exactly: the chords between the points on the
+  // plane (vertices with side 0 and crossings) close a polygon of such points; with at most two
+  // of them it is traversed back and forth and R = 0 (a self-check of the reference).
+  std::vector<QV> poly;
+  for (const Vec3& v : polygon) poly.push_back(Exact(v));
+  const QV residual = Sub(va_residual, TwiceVectorArea(poly));
+  const std::size_t on_plane =
+      crossings + static_cast<std::size_t>(std::count(side.begin(), side.end(), Sign::Zero));
+  if (on_plane <= 2 &&
+      (SignOf(residual.x) != 0 || SignOf(residual.y) != 0 || SignOf(residual.z) != 0)) {
+    return fail("internal: the exact split does not conserve the vector area");
+  }
+  // |VA2(front) + VA2(back) - VA2(polygon) - R| <= T (derivation above).
+  const QV diff = Sub(va_ours, va_residual);
+  const double dn =
+      Norm(Vec3(CGAL::to_double(diff.x), CGAL::to_double(diff.y), CGAL::to_double(diff.z)));
+  tol = tol * (1.0 + 0x1p-20) + kTiny;
+  if (!(dn <= tol)) {
+    return fail("area: |VA(front) + VA(back) - VA(polygon) - R| = " + Format(dn / 2.0) +
+                " > tolerance " + Format(tol / 2.0));
+  }
+  out.agrees = true;
+  return out;
+}
+
+}  // namespace nusselt::verify

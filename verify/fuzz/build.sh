@@ -2,7 +2,13 @@
 # verify/fuzz/build.sh — builds the libFuzzer harnesses the way OSS-Fuzz expects: the compiler
 # and flags come from $CC, $CXX, $CFLAGS, $CXXFLAGS (which carry the sanitizer and
 # -fsanitize=fuzzer-no-link), the fuzzing engine from $LIB_FUZZING_ENGINE, and the fuzzers and
-# their seed corpora (<name>_seed_corpus.zip) go to $OUT. Runnable outside OSS-Fuzz too:
+# their seed corpora (<name>_seed_corpus.zip) go to $OUT. Harnesses (every target of the CMake
+# target nusselt_fuzzers, verify/fuzz/CMakeLists.txt; corpus verify/fuzz/corpus/<name minus _fuzzer>):
+#   predicates_fuzzer  robust/ predicates against GMP rationals
+#   clipper_fuzzer     hemisphere/ boolean operations, ClipToHemisphere, CoverageBsp
+#   obj_fuzzer         localpass/ LoadObj (OBJ + MTL), then ExactScene / Irradiance on small scenes
+# The obj harness needs localpass/'s dependencies (tinyobjloader, CLI11, nlohmann_json, libpng).
+# Runnable outside OSS-Fuzz too:
 #   CXX=clang++ CXXFLAGS="-fsanitize=address,undefined,fuzzer-no-link -g -O1" \
 #   LIB_FUZZING_ENGINE=-fsanitize=fuzzer OUT=/tmp/fuzz-out verify/fuzz/build.sh
 SRC="${SRC:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}"

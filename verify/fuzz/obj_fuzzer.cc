@@ -1,0 +1,264 @@
+// verify/fuzz/obj_fuzzer.cc — libFuzzer harness for the OBJ/MTL reader (localpass/scene.h) and,
+// on small scenes it accepts, the exact irradiance query (hemisphere/irradiance.h).
+//
+// ## Input
+//
+// The bytes up to the first NUL are the OBJ file, the bytes after it (if any) the MTL file. Both
+// are written to a temporary folder of this process (LoadObj reads files only): the OBJ as
+// scene.obj, the MTL under the first name of the first `mtllib` line when that name is a plain
+// file name (letters, digits, '.', '_', '-'; not "." or ".."), else as scene.mtl. LoadObj
+// resolves relative mtllib names against the OBJ's folder, so the scene finds its MTL; a
+// name with a path or an escape is not written and must be reported missing.
+//
+// ## Checks (a violation aborts)
+//
+// - LoadObj with the default options and with permissive ones (allow_non_planar,
+//   allow_missing_materials, triangulate) either returns or throws nusselt::Error kBadFile whose
+//   message names the OBJ or the MTL file; nothing else is thrown, no sanitizer report;
+// - whatever the default options accept, the permissive ones accept with the same faces;
+// - an accepted scene has finite vertices, faces of >= 3 vertices whose indices are in range
+//   and match their coordinates, material indices in [-1, materials), finite non-negative Kd and
+//   Ke, triangles (when asked for) indexing the face's vertices, non_planarity in [0, tolerance]
+//   for faces accepted by the default options;
+// - for accepted scenes of at most 64 faces: ExactScene builds from DirectFaces (the loader has
+//   validated every face), and Irradiance at a point off every face plane (tried from a few
+//   candidates near the bounding box centre) gives 0 <= covered <= 1 + 1e-12 and a finite H.
+//
+// With OBJ_FUZZER_VERBOSE set in the environment, every error message is printed (to check by
+// eye which ones carry a line number: the MTL numbers read by tinyobjloader and its own errors
+// have none, scene.h).
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/common.hpp>
+
+#include "nusselt/hemisphere/irradiance.h"
+#include "nusselt/localpass/scene.h"
+#include "nusselt/robust/error.h"
+#include "nusselt/robust/predicates.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace lp = nusselt::localpass;
+namespace hs = nusselt::hemisphere;
+using nusselt::robust::Sign;
+using nusselt::robust::Vec3;
+
+[[noreturn]] void Fail(const std::string& what) {
+  std::fprintf(stderr, "obj_fuzzer: %s\n", what.c_str());
+  std::abort();
+}
+void Expect(bool ok, const std::string& what) {
+  if (!ok) Fail(what);
+}
+
+bool Finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// The per-process folder, removed at exit.
+const fs::path& Folder() {
+  static const fs::path dir = [] {
+    std::string t = (fs::temp_directory_path() / "obj_fuzzer.XXXXXX").string();
+    if (!mkdtemp(t.data())) Fail("cannot create a temporary folder");
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(Folder(), ec);
+    });
+    return fs::path(t);
+  }();
+  return dir;
+}
+
+void Write(const fs::path& p, std::string_view bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) Fail("cannot write " + p.string());
+}
+
+// The first name of the first `mtllib` statement, if it is a plain file name.
+std::string MtlName(std::string_view obj) {
+  std::size_t at = 0;
+  while (at < obj.size()) {
+    std::size_t end = obj.find('\n', at);
+    if (end == std::string_view::npos) end = obj.size();
+    std::string_view line = obj.substr(at, end - at);
+    at = end + 1;
+    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+    if (line.substr(0, 7) != "mtllib " && line.substr(0, 7) != "mtllib\t") continue;
+    line.remove_prefix(7);
+    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+    std::string name;
+    for (char c : line) {
+      if (c == ' ' || c == '\t' || c == '\r') break;
+      const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                         (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+      if (!plain) return "";
+      name += c;
+    }
+    if (name.empty() || name == "." || name == ".." || name == "scene.obj") return "";
+    return name;
+  }
+  return "scene.mtl";
+}
+
+// Loads with the given options; nullopt-like false when the loader refused the file.
+bool Load(const std::string& path, const lp::LoadOptions& options, lp::Scene* scene) {
+  try {
+    *scene = lp::LoadObj(path, options);
+    return true;
+  } catch (const nusselt::Error& e) {
+    const std::string msg = e.what();
+    if (std::getenv("OBJ_FUZZER_VERBOSE")) std::fprintf(stderr, "obj_fuzzer: %s\n", msg.c_str());
+    Expect(e.code() == nusselt::ErrorCode::kBadFile, "error code is not kBadFile: " + msg);
+    Expect(msg.find(Folder().string()) != std::string::npos, "error message names no file: " + msg);
+    return false;
+  }
+}
+
+void CheckScene(const lp::Scene& s, const lp::LoadOptions& options, bool strict) {
+  for (const Vec3& v : s.vertices) Expect(Finite(v), "non-finite vertex accepted");
+  for (const lp::Material& m : s.materials) {
+    Expect(Finite(m.kd) && Finite(m.ke), "non-finite Kd or Ke accepted");
+    Expect(m.kd.x >= 0 && m.kd.y >= 0 && m.kd.z >= 0, "negative Kd accepted");
+    Expect(m.ke.x >= 0 && m.ke.y >= 0 && m.ke.z >= 0, "negative Ke accepted");
+  }
+  for (std::size_t k = 0; k < s.faces.size(); ++k) {
+    const lp::Face& f = s.faces[k];
+    const std::string name = "face " + std::to_string(k) + ": ";
+    Expect(f.vertices.size() >= 3, name + "fewer than 3 vertices");
+    Expect(f.vertex_indices.size() == f.vertices.size(), name + "index count");
+    for (std::size_t i = 0; i < f.vertices.size(); ++i) {
+      Expect(f.vertex_indices[i] < s.vertices.size(), name + "vertex index out of range");
+      Expect(s.vertices[f.vertex_indices[i]] == f.vertices[i], name + "vertex mismatch");
+    }
+    Expect(f.material >= -1 && f.material < static_cast<int>(s.materials.size()),
+           name + "material index out of range");
+    Expect(f.line >= 1, name + "no line");
+    Expect(f.non_planarity >= 0.0 && std::isfinite(f.non_planarity), name + "non_planarity");
+    if (strict) {
+      Expect(f.non_planarity <= options.planarity_tolerance * (1 + 1e-12),
+             name + "non-planar face accepted");
+    }
+    if (options.triangulate) {
+      Expect(!f.triangles.empty(), name + "no triangles");
+      for (const auto& t : f.triangles) {
+        for (std::size_t i : t) Expect(i < f.vertices.size(), name + "triangle index out of range");
+      }
+    }
+  }
+}
+
+// A point off every face plane: the bounding box centre moved by odd fractions of its size.
+Vec3 QueryPoint(const lp::Scene& s) {
+  Vec3 lo(HUGE_VAL), hi(-HUGE_VAL);
+  for (const lp::Face& f : s.faces) {
+    for (const Vec3& v : f.vertices) {
+      lo = glm::min(lo, v);
+      hi = glm::max(hi, v);
+    }
+  }
+  const Vec3 mid = lo * 0.5 + hi * 0.5, half = hi * 0.5 - lo * 0.5;
+  const Vec3 offsets[] = {Vec3(0.1234, 0.2345, 0.3456), Vec3(-0.31, 0.17, -0.23),
+                          Vec3(0.0713, -0.4419, 0.1931), Vec3(1.37, 1.59, -1.71)};
+  Vec3 x = mid;
+  for (const Vec3& o : offsets) {
+    x = mid + o * glm::max(half, Vec3(1e-3 * (half.x + half.y + half.z)));
+    if (!Finite(x)) continue;
+    bool off = true;
+    for (const lp::Face& f : s.faces) {
+      // x lies in the face's plane iff it is coplanar with every three consecutive vertices
+      // (a planar face; for a non-planar one this is a sufficient test for "off").
+      bool in_plane = true;
+      for (std::size_t i = 0; i + 2 < f.vertices.size() && in_plane; ++i) {
+        in_plane = nusselt::robust::Orient(f.vertices[i], f.vertices[i + 1], f.vertices[i + 2],
+                                           x) == Sign::Zero;
+      }
+      off = off && !in_plane;
+    }
+    if (off) return x;
+  }
+  return x;
+}
+
+void CheckIrradiance(const lp::Scene& s) {
+  if (s.faces.empty() || s.faces.size() > 64) return;
+  const Vec3 x = QueryPoint(s);
+  if (!Finite(x)) return;
+  try {
+    const hs::ExactScene scene(lp::DirectFaces(s));
+    for (const Vec3& n : {Vec3(0.0, 0.0, 1.0), Vec3(0.3, -1.0, 0.2)}) {
+      const hs::PointIrradiance r = hs::Irradiance(scene, x, n);
+      Expect(r.covered >= -1e-12 && r.covered <= 1.0 + 1e-12,
+             "covered out of [0, 1]: " + std::to_string(r.covered));
+      Expect(Finite(r.H), "H not finite");
+    }
+  } catch (const nusselt::Error& e) {
+    Fail(std::string("ExactScene / Irradiance refused a loaded scene: ") + e.what());
+  }
+}
+
+bool SameGeometry(const lp::Scene& a, const lp::Scene& b) {
+  if (a.faces.size() != b.faces.size() || a.vertices != b.vertices) return false;
+  for (std::size_t k = 0; k < a.faces.size(); ++k) {
+    if (a.faces[k].vertex_indices != b.faces[k].vertex_indices) return false;
+    if (a.faces[k].material != b.faces[k].material) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  const std::size_t nul = bytes.find('\0');
+  const std::string_view obj = bytes.substr(0, nul);
+  const bool has_mtl = nul != std::string_view::npos;
+  const fs::path& dir = Folder();
+  const std::string path = (dir / "scene.obj").string();
+  Write(path, obj);
+  const std::string mtl_name = MtlName(obj);
+  fs::path mtl;
+  if (has_mtl && !mtl_name.empty()) {
+    mtl = dir / mtl_name;
+    Write(mtl, bytes.substr(nul + 1));
+  }
+
+  try {
+    const lp::LoadOptions strict;
+    lp::LoadOptions loose;
+    loose.allow_non_planar = true;
+    loose.allow_missing_materials = true;
+    loose.triangulate = true;
+    lp::Scene a, b;
+    const bool ok_strict = Load(path, strict, &a);
+    const bool ok_loose = Load(path, loose, &b);
+    if (ok_strict) {
+      Expect(ok_loose, "accepted by the default options, refused by the permissive ones");
+      Expect(SameGeometry(a, b), "default and permissive options read different faces");
+      CheckScene(a, strict, true);
+    }
+    if (ok_loose) {
+      CheckScene(b, loose, false);
+      CheckIrradiance(b);
+    }
+    if (ok_strict) CheckIrradiance(a);
+  } catch (const std::exception& e) {
+    Fail(std::string("unexpected exception: ") + e.what());
+  }
+
+  std::error_code ec;
+  if (!mtl.empty()) fs::remove(mtl, ec);
+  return 0;
+}

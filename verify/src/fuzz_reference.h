@@ -144,9 +144,11 @@ struct SplitCheck {
 //   crossing points: each within the bound below of the EXACT intersection P* of its edge with
 //          the exact plane through p0, p1, p2, coordinate by coordinate;
 //   area:  |VA(front) + VA(back) - VA(polygon) - R| <= T (see fuzz_reference.cc), VA the exact
-//          vector area 1/2 sum v_i x v_{i+1}, R the exact residual of the exact split (0 for two
-//          crossings or an exactly planar polygon), T the first-order effect of the bounded
-//          crossing errors.
+//          vector area 1/2 sum v_i x v_{i+1}, R the exact residual of the exact split (the vector
+//          area of the polygon its chords close; 0 with at most two points on the plane, i.e.
+//          vertices with side 0 plus crossings, and for an exactly planar polygon), T the
+//          effect of the bounded crossing errors (rigorous, not first order: each error enters
+//          the vector area linearly).
 //
 // Crossing bound (derived in fuzz_reference.cc from the evaluation order of SplitByPlane), per
 // coordinate k, for the edge a -> b, d = b - a, eps = 2^-53:

@@ -498,6 +498,61 @@ TEST(SplitCheck, ExactlyPlanarPolygonWithVerticesOnThePlane) {
   EXPECT_TRUE(Check(one, o).agrees) << Check(one, o).detail;
 }
 
+// The bug SplitByPlane's accurately rounded normal fixed (polygon_bsp.cc): with the plain double
+// cross product, a nearly collinear splitter triple turns the normal by ~eps / sin(angle), and
+// the crossing points leave the exact plane by far more than the bound. The check must see it.
+hemisphere::PlaneSplit PlainNormalSplit(const SplitCase& k) {
+  hemisphere::PlaneSplit out = Split(k);
+  out.front.clear(), out.back.clear();
+  const Vec3 u = k.p1 - k.p0, w = k.p2 - k.p0;
+  const Vec3 n(u.y * w.z - u.z * w.y, u.z * w.x - u.x * w.z, u.x * w.y - u.y * w.x);
+  const auto value = [&](const Vec3& q) {
+    const Vec3 e = q - k.p0;
+    return n.x * e.x + n.y * e.y + n.z * e.z;
+  };
+  const std::size_t m = k.polygon.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t j = (i + 1) % m;
+    const int si = robust::ToInt(out.sides[i]), sj = robust::ToInt(out.sides[j]);
+    if (si >= 0) out.front.push_back(k.polygon[i]);
+    if (si <= 0) out.back.push_back(k.polygon[i]);
+    if (si * sj < 0) {
+      const double oa = value(k.polygon[i]), ob = value(k.polygon[j]);
+      const double t = std::clamp(oa / (oa - ob), 0.0, 1.0);
+      const Vec3 q = k.polygon[i] + t * (k.polygon[j] - k.polygon[i]);
+      out.front.push_back(q);
+      out.back.push_back(q);
+    }
+  }
+  return out;
+}
+
+TEST(SplitCheck, PlainDoubleNormalIsCaughtOnSliverSplitters) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int tried = 0, caught = 0;
+  for (int c = 0; c < 200; ++c) {
+    SplitCase k;
+    for (int i = 0; i < 4; ++i) {
+      k.polygon.push_back(Vec3(u(rng), u(rng), 0.1 * u(rng)));
+    }
+    std::sort(k.polygon.begin(), k.polygon.end(), [](const Vec3& a, const Vec3& b) {
+      return std::atan2(a.y, a.x) < std::atan2(b.y, b.x);
+    });
+    const Vec3 d(u(rng), u(rng), u(rng)), e(u(rng), u(rng), u(rng));
+    k.p0 = Vec3(0.1 * u(rng), 0.1 * u(rng), 0.0) - 3.0 * d;
+    k.p1 = k.p0 + 5.0 * d;
+    k.p2 = k.p0 + 8.0 * d + 1e-10 * e;
+    const hemisphere::PlaneSplit good = Split(k);
+    if (good.crossings == 0) continue;
+    ASSERT_TRUE(Check(k, good).agrees) << Check(k, good).detail;
+    ++tried;
+    caught += !Check(k, PlainNormalSplit(k)).agrees;
+  }
+  EXPECT_GT(tried, 50);
+  EXPECT_GT(caught, tried * 9 / 10) << caught << " of " << tried;
+}
+
 TEST(SplitCheck, PlantedWrongSplitsAreCaught) {
   std::mt19937_64 rng(11);
   int planted = 0;

@@ -59,7 +59,7 @@ std::vector<ScenePolygon> Pieces(std::vector<SceneFace>& faces, std::vector<int>
       throw Error(e.code(), "face " + std::to_string(f.id) + ": " + Reason(e));
     }
     for (std::vector<Vec3>& c : convex) {
-      pieces.push_back(ScenePolygon{std::move(c), static_cast<int>(k)});
+      pieces.push_back(ScenePolygon{std::move(c), static_cast<int>(k), f.id});
     }
     ids.push_back(f.id);
     radiosity.push_back(f.radiosity);
@@ -90,8 +90,14 @@ PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n
   std::vector<VisibleFragment> visible;
   scene.bsp().FrontToBack(x, [&](const ScenePolygon& piece) {
     ++out.patches_projected;
+    // Edge-on when x lies in the face's plane (exact input points), whether or not the piece's
+    // rounded split vertices do. A piece whose own vertices put x on the other side of it (or in
+    // its plane) while x is off the face's plane lies within rounding distance of x: it is
+    // skipped (polygon_bsp.h: split pieces lie in their face's plane up to rounding only).
+    const robust::Sign side = robust::Orient(piece.plane[0], piece.plane[1], piece.plane[2], x);
+    if (side == robust::Sign::Zero) return true;
     const Projection pr = ProjectConvex(x, piece.vertices);
-    if (pr.polygon.empty()) return true;  // edge-on
+    if (pr.polygon.empty() || pr.front_facing != (side == robust::Sign::Positive)) return true;
     if (!pr.front_facing && options.cull_backfaces) return true;
     const ConvexPolygon above = ClipToHemisphere(x, n, pr.polygon);
     if (above.empty()) return true;

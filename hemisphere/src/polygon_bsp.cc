@@ -97,7 +97,10 @@ PlaneSplit SplitByPlane(std::span<const Vec3> polygon, const Vec3& p0, const Vec
 PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
   std::vector<int> ids;
   for (ScenePolygon& p : polygons) {
-    if (p.vertices.size() < 3 || !PlaneTriple(p.vertices)) continue;
+    if (p.vertices.size() < 3) continue;
+    const std::optional<std::size_t> t = PlaneTriple(p.vertices);
+    if (!t) continue;
+    p.plane = {p.vertices[0], p.vertices[*t], p.vertices[*t + 1]};
     ids.push_back(static_cast<int>(pieces_.size()));
     pieces_.push_back(std::move(p));
   }
@@ -117,7 +120,8 @@ void PolygonBsp::Decompose() {
     std::vector<int> parts;
     for (int id : node.coplanar) {
       const std::vector<Vec3> v = pieces_[id].vertices;  // copy: pieces_ grows below
-      const int face = pieces_[id].id;
+      const int face = pieces_[id].id, rank = pieces_[id].rank;
+      const std::array<Vec3, 3> plane = pieces_[id].plane;
       std::vector<std::vector<Vec3>> cut = CutPieces(v);
       if (cut.size() == 1 && cut[0] == v) {
         parts.push_back(id);
@@ -125,9 +129,12 @@ void PolygonBsp::Decompose() {
       }
       for (std::vector<Vec3>& c : cut) {
         parts.push_back(static_cast<int>(pieces_.size()));
-        pieces_.push_back(ScenePolygon{std::move(c), face});
+        pieces_.push_back(ScenePolygon{std::move(c), face, rank, plane});
       }
     }
+    // Coplanar pieces: lower rank in front (polygon_bsp.h), whatever the input order.
+    std::stable_sort(parts.begin(), parts.end(),
+                     [&](int a, int b) { return pieces_[a].rank < pieces_[b].rank; });
     node.coplanar = std::move(parts);
   }
 }
@@ -142,14 +149,13 @@ int PolygonBsp::Build(std::vector<int> ids) {
     long best_cost = -1;
     const std::size_t step = std::max<std::size_t>(1, ids.size() / kCandidates);
     for (std::size_t c = 0; c < ids.size() && c / step < kCandidates; c += step) {
-      const std::vector<Vec3>& sv = pieces_[ids[c]].vertices;
-      const std::size_t ct = *PlaneTriple(sv);
+      const std::array<Vec3, 3>& sp = pieces_[ids[c]].plane;
       long splits = 0, balance = 0;
       for (std::size_t k = 0; k < ids.size(); ++k) {
-        if (k == c) continue;
+        if (k == c || pieces_[ids[k]].plane == sp) continue;
         bool pos = false, neg = false;
         for (const Vec3& q : pieces_[ids[k]].vertices) {
-          const Sign o = robust::Orient(sv[0], sv[ct], sv[ct + 1], q);
+          const Sign o = robust::Orient(sp[0], sp[1], sp[2], q);
           pos |= o == Sign::Positive;
           neg |= o == Sign::Negative;
         }
@@ -161,16 +167,24 @@ int PolygonBsp::Build(std::vector<int> ids) {
     }
   }
   std::swap(ids[0], ids[best]);
+  // The node's plane is the splitter's FACE plane (three input points, ScenePolygon::plane), not
+  // a triple of the splitter's own vertices: after splits those are rounded crossing points, and
+  // three of them that are nearly collinear (a sliver) span a plane turned far from the face's,
+  // which ordered pieces wrongly (found by the fuzz campaign: 3e-4 of the hemisphere credited to
+  // a hidden face). Pieces of the same face lie in that plane up to rounding and are coplanar.
   const ScenePolygon splitter = pieces_[ids[0]];
-  const std::size_t t = *PlaneTriple(splitter.vertices);
   Node node;
-  node.p0 = splitter.vertices[0];
-  node.p1 = splitter.vertices[t];
-  node.p2 = splitter.vertices[t + 1];
+  node.p0 = splitter.plane[0];
+  node.p1 = splitter.plane[1];
+  node.p2 = splitter.plane[2];
   node.coplanar.push_back(ids[0]);
   std::vector<int> front, back;
   for (std::size_t k = 1; k < ids.size(); ++k) {
     const int id = ids[k];
+    if (pieces_[id].plane == splitter.plane) {  // the same face: in the plane
+      node.coplanar.push_back(id);
+      continue;
+    }
     const std::vector<Vec3> v = pieces_[id].vertices;  // copy: pieces_ may grow below
     std::vector<Sign> s(v.size());
     bool pos = false, neg = false;
@@ -192,8 +206,8 @@ int PolygonBsp::Build(std::vector<int> ids) {
       std::vector<Vec3>& pv = split.front;
       std::vector<Vec3>& nv = split.back;
       const int pid = static_cast<int>(pieces_.size());
-      pieces_.push_back(ScenePolygon{pv, pieces_[id].id});
-      pieces_.push_back(ScenePolygon{nv, pieces_[id].id});
+      pieces_.push_back(ScenePolygon{pv, pieces_[id].id, pieces_[id].rank, pieces_[id].plane});
+      pieces_.push_back(ScenePolygon{nv, pieces_[id].id, pieces_[id].rank, pieces_[id].plane});
       // Rounded crossing points may make a piece degenerate; such pieces are dropped. They may
       // also make it non-planar or non-convex by a few ulps: see Decompose().
       if (PlaneTriple(pieces_[pid].vertices)) front.push_back(pid);

@@ -1,6 +1,9 @@
 // robust/src/constructions.cc — rounded constructions (see constructions.h).
 #include "nusselt/robust/constructions.h"
 
+#include <climits>
+#include <cmath>
+
 #include "double_double.h"
 
 namespace nusselt::robust {
@@ -12,13 +15,43 @@ struct DDVec {
   DD x, y, z;
 };
 
+// Binary exponent of the largest |hi| (frexp convention), INT_MIN when all are zero or one is
+// not finite (then nothing is scaled).
+int MaxExponent(const DD* v, int n) {
+  double m = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i].hi)) return INT_MIN;
+    m = std::fmax(m, std::fabs(v[i].hi));
+  }
+  if (m == 0.0) return INT_MIN;
+  int e = 0;
+  std::frexp(m, &e);
+  return e;
+}
+
+// Multiplies every part by 2^-e (exact unless a low part falls below the normal range, where it
+// is negligible against the largest value).
+void ScaleDown(DD* v, int n, int e) {
+  for (int i = 0; i < n; ++i) v[i] = DD{std::ldexp(v[i].hi, -e), std::ldexp(v[i].lo, -e)};
+}
+
+// Inputs are scaled by a power of two when their largest magnitude leaves [2^-kRange, 2^kRange],
+// so products of two (and, in ImplicitDirection, of four) stay far from overflow and underflow.
+constexpr int kRange = 120;
+
 DDVec Normal(const Vec3& x, const GreatCircle& c) {
   namespace dd = internal::dd;
   if (c.is_plane()) {
-    return {dd::FromDouble(c.n().x), dd::FromDouble(c.n().y), dd::FromDouble(c.n().z)};
+    DD n[3] = {dd::FromDouble(c.n().x), dd::FromDouble(c.n().y), dd::FromDouble(c.n().z)};
+    const int e = MaxExponent(n, 3);
+    if (e != INT_MIN && (e > kRange || e < -kRange)) ScaleDown(n, 3, e);
+    return {n[0], n[1], n[2]};
   }
-  const DD ex = dd::Diff(c.a().x, x.x), ey = dd::Diff(c.a().y, x.y), ez = dd::Diff(c.a().z, x.z);
-  const DD fx = dd::Diff(c.b().x, x.x), fy = dd::Diff(c.b().y, x.y), fz = dd::Diff(c.b().z, x.z);
+  DD d[6] = {dd::Diff(c.a().x, x.x), dd::Diff(c.a().y, x.y), dd::Diff(c.a().z, x.z),
+             dd::Diff(c.b().x, x.x), dd::Diff(c.b().y, x.y), dd::Diff(c.b().z, x.z)};
+  const int e = MaxExponent(d, 6);
+  if (e != INT_MIN && (e > kRange || e < -kRange)) ScaleDown(d, 6, e);
+  const DD &ex = d[0], &ey = d[1], &ez = d[2], &fx = d[3], &fy = d[4], &fz = d[5];
   return {dd::Sub(dd::Mul(ey, fz), dd::Mul(ez, fy)), dd::Sub(dd::Mul(ez, fx), dd::Mul(ex, fz)),
           dd::Sub(dd::Mul(ex, fy), dd::Mul(ey, fx))};
 }

@@ -42,5 +42,51 @@ TEST(Constructions, ImplicitDirectionIsAccurate) {
   std::printf("ImplicitDirection: worst relative error %.3g\n", worst);
 }
 
+// The same for a result that is the exact vector times an unknown positive factor: both are
+// divided by their largest component first (exactly, in rationals), so only the direction counts.
+double DirectionError(const Vec3& got, const testing::QVec& want) {
+  const mpq_class w[3] = {want.x, want.y, want.z};
+  const mpq_class g[3] = {mpq_class(got.x), mpq_class(got.y), mpq_class(got.z)};
+  int iw = 0, ig = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (abs(w[i]) > abs(w[iw])) iw = i;
+    if (abs(g[i]) > abs(g[ig])) ig = i;
+  }
+  if (w[iw] == 0 || g[ig] == 0) return w[iw] == g[ig] ? 0.0 : INFINITY;
+  mpq_class e = 0;
+  for (int i = 0; i < 3; ++i) {
+    const mpq_class d = abs(g[i] / abs(g[ig]) - w[i] / abs(w[iw]));
+    if (d > e) e = d;
+  }
+  return e.get_d();
+}
+
+// Far outside [2^-120, 2^120] the inputs are scaled by a power of two first: the directions keep
+// the in-range accuracy (and never overflow to infinity or underflow to zero), for differences
+// from 2^-1000 to 2^1000 (the fuzz campaign found zero and infinite directions at 2^+-600).
+TEST(Constructions, ExtremeScalesKeepTheDirection) {
+  Rng rng(77);
+  double worst = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const int k = (i % 2 ? 1 : -1) * (130 + (i * 37) % 870);
+    const auto p = [&] {
+      const Vec3 q = rng.Point();
+      return Vec3(std::ldexp(q.x, k), std::ldexp(q.y, k), std::ldexp(q.z, k));
+    };
+    const Vec3 x = p();
+    const GreatCircle c1 = GreatCircle::Edge(p(), p());
+    const GreatCircle c2 = i % 3 ? GreatCircle::Edge(p(), p()) : GreatCircle::Plane(p());
+    const testing::QVec exact = testing::Cross(testing::NormalQ(x, c1), testing::NormalQ(x, c2));
+    const Vec3 d = ImplicitDirection(x, c1, c2);
+    const Vec3 n = CircleNormal(x, c1);
+    ASSERT_TRUE(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)) << i << " k " << k;
+    ASSERT_NE(d, Vec3(0.0)) << i << " k " << k;
+    ASSERT_LT(DirectionError(n, testing::NormalQ(x, c1)), 2.5e-16) << i << " k " << k;
+    worst = std::max(worst, DirectionError(d, exact));
+  }
+  EXPECT_LT(worst, 2e-15);
+  std::printf("ImplicitDirection at extreme scales: worst direction error %.3g\n", worst);
+}
+
 }  // namespace
 }  // namespace nusselt::robust

@@ -10,6 +10,7 @@
 // planar parts (face_decomposition.h), which FrontToBack visits in its place.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <span>
@@ -24,6 +25,17 @@ using robust::Vec3;
 struct ScenePolygon {
   std::vector<Vec3> vertices;  // convex, planar, counter-clockwise seen from the front
   int id;                      // caller's id (e.g. the OBJ face index), kept by every piece
+  // Tie-break between pieces in the same plane, which have no front-to-back order of their own
+  // (a rug on a floor, two overlapping coplanar patches): FrontToBack visits the coplanar pieces
+  // of a plane in increasing rank (equal ranks in build order), so the lower rank is in front.
+  // Kept by every piece. With distinct ranks the order, hence what is visible, does not depend
+  // on the order the polygons are given in.
+  int rank = 0;
+  // Three input points spanning the plane of the polygon as given, counter-clockwise seen from
+  // its front (set by PolygonBsp from the polygon's own vertices, kept by every piece). Pieces
+  // made by splitting lie in that plane only up to the rounding of their crossing points, so the
+  // side x sees (front, back, or edge-on when x lies in the plane) is decided on this triple.
+  std::array<Vec3, 3> plane{};
 };
 
 // The split of a polygon by the plane through p0, p1, p2 that PolygonBsp's build uses.
@@ -59,7 +71,7 @@ class PolygonBsp {
   explicit PolygonBsp(std::vector<ScenePolygon> polygons);
 
   // Calls visit(piece) for every piece, front to back as seen from x: a piece is visited before
-  // every piece it can hide (pieces coplanar with each other come in build order). Stops early
+  // every piece it can hide (pieces coplanar with each other come in increasing rank). Stops early
   // when visit returns false.
   void FrontToBack(const Vec3& x, const std::function<bool(const ScenePolygon&)>& visit) const;
 

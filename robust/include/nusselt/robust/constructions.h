@@ -6,9 +6,14 @@
 //
 // Both are evaluated in double-word arithmetic from exact differences and rounded once, so each
 // component is within one ulp of the exact value plus 2^-100 times the sum of the absolute values
-// of its monomials (for all coordinates within [2^-120, 2^120] in magnitude, or zero; outside that
-// range double-word parts may underflow and the result is only as accurate as plain double
-// arithmetic). Non-finite input gives non-finite output (no exception: these are not decisions).
+// of its monomials. Scale: when the largest difference v - x of a circle (or the largest
+// component of a plane normal) lies outside [2^-120, 2^120] in magnitude, that circle's inputs
+// are first multiplied by a power of two (exactly), so the result is the stated vector times a
+// positive power of two (its direction is what the callers use) and nothing overflows or
+// underflows at any finite scale; the accuracy statement then holds relative to the largest
+// difference (components far smaller than it may lose relative accuracy to underflow of their
+// low parts). Inside that range no scaling takes place. Non-finite input gives non-finite output
+// (no exception: these are not decisions).
 #pragma once
 
 #include "nusselt/robust/predicates.h"
@@ -16,11 +21,12 @@
 namespace nusselt::robust {
 
 // The oriented normal n_c of a great circle seen from x: (a - x) x (b - x) for an edge, n for a
-// plane (see GreatCircle). Not normalised.
+// plane (see GreatCircle), times 2^k (k = 0 unless the inputs are out of range, see above). Not
+// normalised.
 Vec3 CircleNormal(const Vec3& x, const GreatCircle& c);
 
-// The direction n1 x n2 of the implicit point of two circles (not normalised; zero when the
-// circles coincide or one is degenerate).
+// The direction n1 x n2 of the implicit point of two circles, times a positive power of two (not
+// normalised; zero when the circles coincide or one is degenerate).
 Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2);
 
 }  // namespace nusselt::robust

@@ -40,10 +40,17 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-add_executable(nusselt-verify src/main.cc src/predicate_campaign.cc src/clip_campaign.cc)
-target_link_libraries(nusselt-verify PRIVATE nusselt_verify_reference nusselt_verify_cases nusselt_verify_nef
-                                             CLI11::CLI11 nlohmann_json::nlohmann_json
-                                             Threads::Threads)
+# The campaigns of nusselt-verify (predicates, clip, fuzz), a library so tests can drive them.
+add_library(nusselt_verify_campaigns STATIC
+            src/predicate_campaign.cc src/clip_campaign.cc src/fuzz_case.cc src/fuzz_generate.cc
+            src/fuzz_checks.cc src/fuzz_campaign.cc)
+target_link_libraries(nusselt_verify_campaigns PUBLIC nusselt_verify_reference nusselt_verify_cases
+                                                      nusselt_verify_nef nusselt_verify_fuzzref
+                                                      nlohmann_json::nlohmann_json Threads::Threads)
+nusselt_target_options(nusselt_verify_campaigns)
+
+add_executable(nusselt-verify src/main.cc)
+target_link_libraries(nusselt-verify PRIVATE nusselt_verify_campaigns CLI11::CLI11)
 nusselt_target_options(nusselt-verify)
 install(TARGETS nusselt-verify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -207,4 +207,20 @@ nlohmann::ordered_json ToJson(const ClipCampaignResult& r) {
   return j;
 }
 
+std::string NefDisagreement(const ClipCheck& c) {
+  if (!c.error.empty()) return "error: " + c.error;
+  std::string detail;
+  for (int i = 0; i < 3; ++i) {
+    const OpCheck& k = c.op[i];
+    const double diff = std::fabs(k.ours.area - k.nef.area);
+    const bool v = !k.ours_valid;
+    if (!k.topology_agrees() || !(diff <= kClipAreaTolerance) || v) {
+      detail += std::string(BooleanOpName(static_cast<hemisphere::BooleanOp>(i))) + ": ours " +
+                SummaryText(k.ours) + "; nef " + SummaryText(k.nef) +
+                (v ? "; ours invalid: " + k.invalid_reason : "") + "\n";
+    }
+  }
+  return detail;
+}
+
 }  // namespace nusselt::verify

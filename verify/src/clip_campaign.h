@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "clip_cases.h"
+#include "nef_check.h"
 
 namespace nusselt::verify {
 
@@ -70,5 +71,10 @@ std::vector<std::filesystem::path> WriteClipDisagreementFiles(ClipCampaignResult
 
 // The JSON report printed by `nusselt-verify clip`.
 nlohmann::ordered_json ToJson(const ClipCampaignResult& result);
+
+// The verdict on one checked pair, as the campaign counts it: empty when every operation agrees
+// with Nef_S2 (topology, area to kClipAreaTolerance, our output valid) and neither side threw,
+// else one line per operation that differed.
+std::string NefDisagreement(const ClipCheck& c);
 
 }  // namespace nusselt::verify

@@ -549,4 +549,8 @@ std::string Describe(const ClipPair& p) {
   return out;
 }
 
+std::optional<ClipPolygon> ConvexClipPolygon(const Vec3& x, std::vector<Vec3> b) {
+  return Convex(x, std::move(b));
+}
+
 }  // namespace nusselt::verify

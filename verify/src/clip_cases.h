@@ -82,4 +82,9 @@ ClipPair GenerateConvexPair(int k, std::uint64_t seed, std::uint64_t index);
 // Exact textual form (hex floats), for reproducer files.
 std::string Describe(const ClipPair& p);
 
+// The convex spherical polygon of the points b seen from x, made counter-clockwise (either
+// orientation accepted); nullopt unless it is strictly convex seen from x (decided with
+// robust::Orient). Its only piece is itself.
+std::optional<ClipPolygon> ConvexClipPolygon(const Vec3& x, std::vector<Vec3> b);
+
 }  // namespace nusselt::verify

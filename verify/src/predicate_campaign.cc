@@ -62,25 +62,9 @@ CaseCheck CompareSign(Ours ours, Sign ref) {
   return out;
 }
 
-CaseCheck CheckCase(Predicate p, InputClass c, std::uint64_t seed, std::uint64_t i) {
-  switch (p) {
-    case Predicate::kOrient: {
-      const OrientCase k = GenerateOrient(c, seed, i);
-      return CompareSign([&] { return robust::Orient(k.x, k.a, k.b, k.c); }, ReferenceOrient(k));
-    }
-    case Predicate::kPlaneSide: {
-      const PlaneSideCase k = GeneratePlaneSide(c, seed, i);
-      return CompareSign([&] { return robust::PlaneSide(k.x, k.n, k.v); }, ReferencePlaneSide(k));
-    }
-    case Predicate::kImplicitSide: {
-      const ImplicitSideCase k = GenerateImplicitSide(c, seed, i);
-      return CompareSign([&] { return robust::ImplicitSide(k.x, k.c1, k.c2, k.c3); },
-                         ReferenceImplicitSide(k));
-    }
-    case Predicate::kCompareAlongArc:
-      break;
-  }
-  const CompareAlongArcCase k = GenerateCompareAlongArc(c, seed, i);
+// CompareAlongArc: the same sign when the reference's precondition holds, else nusselt::Error
+// kPrecondition.
+CaseCheck CheckCompareAlongArc(const CompareAlongArcCase& k) {
   const CompareAlongArcReference ref = ReferenceCompareAlongArc(k);
   if (ref.precondition_holds) {
     return CompareSign([&] { return robust::CompareAlongArc(k.x, k.a, k.b, k.d1, k.d2); },
@@ -103,6 +87,31 @@ CaseCheck CheckCase(Predicate p, InputClass c, std::uint64_t seed, std::uint64_t
   }
   if (!out.agree) out.reference_text = "precondition fails (expected nusselt::Error kPrecondition)";
   return out;
+}
+
+std::string Text(const CaseCheck& k) {
+  return k.agree ? std::string() : "ours " + k.ours + ", reference " + k.reference_text;
+}
+
+CaseCheck CheckCase(Predicate p, InputClass c, std::uint64_t seed, std::uint64_t i) {
+  switch (p) {
+    case Predicate::kOrient: {
+      const OrientCase k = GenerateOrient(c, seed, i);
+      return CompareSign([&] { return robust::Orient(k.x, k.a, k.b, k.c); }, ReferenceOrient(k));
+    }
+    case Predicate::kPlaneSide: {
+      const PlaneSideCase k = GeneratePlaneSide(c, seed, i);
+      return CompareSign([&] { return robust::PlaneSide(k.x, k.n, k.v); }, ReferencePlaneSide(k));
+    }
+    case Predicate::kImplicitSide: {
+      const ImplicitSideCase k = GenerateImplicitSide(c, seed, i);
+      return CompareSign([&] { return robust::ImplicitSide(k.x, k.c1, k.c2, k.c3); },
+                         ReferenceImplicitSide(k));
+    }
+    case Predicate::kCompareAlongArc:
+      break;
+  }
+  return CheckCompareAlongArc(GenerateCompareAlongArc(c, seed, i));
 }
 
 std::string DescribeCase(Predicate p, InputClass c, std::uint64_t seed, std::uint64_t i) {
@@ -359,6 +368,20 @@ nlohmann::ordered_json ToJson(const CampaignResult& r) {
   j["threads"] = r.options.threads;
   j["seconds"] = r.seconds;
   return j;
+}
+
+std::string CheckPredicateCase(const OrientCase& k) {
+  return Text(CompareSign([&] { return robust::Orient(k.x, k.a, k.b, k.c); }, ReferenceOrient(k)));
+}
+std::string CheckPredicateCase(const PlaneSideCase& k) {
+  return Text(CompareSign([&] { return robust::PlaneSide(k.x, k.n, k.v); }, ReferencePlaneSide(k)));
+}
+std::string CheckPredicateCase(const ImplicitSideCase& k) {
+  return Text(CompareSign([&] { return robust::ImplicitSide(k.x, k.c1, k.c2, k.c3); },
+                          ReferenceImplicitSide(k)));
+}
+std::string CheckPredicateCase(const CompareAlongArcCase& k) {
+  return Text(CheckCompareAlongArc(k));
 }
 
 }  // namespace nusselt::verify

@@ -78,4 +78,12 @@ std::vector<std::filesystem::path> WriteDisagreementFiles(CampaignResult& result
 // The JSON report printed by `nusselt-verify predicates`.
 nlohmann::ordered_json ToJson(const CampaignResult& result);
 
+// One case, however it was made (the fuzz campaign derives them from scenes): the public
+// predicate against the reference, as in the campaign. Empty when they agree, else
+// "ours <sign or error>, reference <sign or precondition>".
+std::string CheckPredicateCase(const OrientCase& k);
+std::string CheckPredicateCase(const PlaneSideCase& k);
+std::string CheckPredicateCase(const ImplicitSideCase& k);
+std::string CheckPredicateCase(const CompareAlongArcCase& k);
+
 }  // namespace nusselt::verify

@@ -1,0 +1,518 @@
+// verify/src/fuzz_checks.cc — the checks of the fuzz campaign (fuzz_checks.h).
+#include "fuzz_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <utility>
+
+#include <glm/geometric.hpp>
+
+#include "cases.h"
+#include "clip_campaign.h"
+#include "fuzz_reference.h"
+#include "nef_check.h"
+#include "nusselt/hemisphere/irradiance.h"
+#include "nusselt/hemisphere/polygon_bsp.h"
+#include "nusselt/robust/error.h"
+#include "predicate_campaign.h"
+#include "rng.h"
+
+namespace nusselt::verify {
+namespace {
+
+using robust::GreatCircle;
+using robust::Sign;
+
+constexpr double kEps = 0x1p-53;
+constexpr double kVisibilityTolerance = 1e-12;  // form factors (absolute), H (relative)
+constexpr double kMeasureRelative = 1e-12;
+constexpr double kMeasurePerimeter = 64 * kEps;
+constexpr std::size_t kKeepDetails = 3;  // disagreement messages kept per check and case
+
+void Disagree(CheckResult& r, std::string what) {
+  ++r.disagreement_count;
+  if (r.disagreements.size() < kKeepDetails) r.disagreements.push_back(std::move(what));
+}
+
+std::string Num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string ErrorText(const std::exception& e) {
+  if (const auto* ne = dynamic_cast<const Error*>(&e)) {
+    return std::string("nusselt::Error ") + ErrorCodeName(ne->code()) + ": " + e.what();
+  }
+  return std::string("exception: ") + e.what();
+}
+
+// The per-check stream of a case: deterministic in (seed, index, check).
+SplitMixStream Stream(const FuzzCase& c, std::uint64_t tag) {
+  return SplitMixStream(c.seed, c.index, tag);
+}
+
+struct Edge {
+  Vec3 a, b;
+};
+
+std::vector<Vec3> Points(const FuzzCase& c) {
+  std::vector<Vec3> p;
+  for (const FuzzFace& f : c.faces) p.insert(p.end(), f.vertices.begin(), f.vertices.end());
+  return p;
+}
+std::vector<Edge> Edges(const FuzzCase& c) {
+  std::vector<Edge> e;
+  for (const FuzzFace& f : c.faces) {
+    for (std::size_t i = 0; i < f.vertices.size(); ++i) {
+      e.push_back(Edge{f.vertices[i], f.vertices[(i + 1) % f.vertices.size()]});
+    }
+  }
+  return e;
+}
+
+// Calls fn(i) for every i < n when n <= k, else for k indices drawn from r.
+template <class Fn>
+void ForSample(SplitMixStream& r, std::size_t n, std::size_t k, Fn fn) {
+  if (n == 0) return;
+  if (n <= k) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+  } else {
+    for (std::size_t j = 0; j < k; ++j) fn(static_cast<std::size_t>(r.Next() % n));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// predicates
+
+CheckResult CheckPredicates(const FuzzCase& c, const CheckOptions&) {
+  CheckResult r;
+  r.name = "predicates";
+  const std::vector<Vec3> pts = Points(c);
+  const std::vector<Edge> edges = Edges(c);
+  if (pts.empty()) return r;
+  r.applied = true;
+  SplitMixStream s = Stream(c, 0x70726564ULL);
+  const auto compare = [&](const char* name, const std::string& verdict, const std::string& text) {
+    ++r.comparisons;
+    if (!verdict.empty()) Disagree(r, std::string(name) + ": " + verdict + "\n" + text);
+  };
+  // Orient(x, a, b, q): which side of an edge's great circle a point lies on.
+  ForSample(s, edges.size() * pts.size(), 48, [&](std::size_t i) {
+    const Edge& e = edges[i / pts.size()];
+    const OrientCase k{c.x, e.a, e.b, pts[i % pts.size()]};
+    compare("orient", CheckPredicateCase(k), Describe(k));
+  });
+  // Orient(p0, p1, p2, q): the 3D BSP's plane side of a vertex (and of x).
+  ForSample(s, c.faces.size() * (pts.size() + 1), 24, [&](std::size_t i) {
+    const FuzzFace& f = c.faces[i / (pts.size() + 1)];
+    const std::size_t j = i % (pts.size() + 1);
+    const OrientCase k{f.vertices[0], f.vertices[1], f.vertices[2], j == pts.size() ? c.x : pts[j]};
+    compare("orient", CheckPredicateCase(k), Describe(k));
+  });
+  ForSample(s, pts.size(), 32, [&](std::size_t i) {
+    const PlaneSideCase k{c.x, c.n, pts[i]};
+    compare("plane_side", CheckPredicateCase(k), Describe(k));
+  });
+  // Circles: the edges' and the horizon.
+  std::vector<GreatCircle> circles;
+  for (const Edge& e : edges) circles.push_back(GreatCircle::Edge(e.a, e.b));
+  circles.push_back(GreatCircle::Plane(c.n));
+  const std::size_t nc = circles.size();
+  ForSample(s, nc * nc * nc, 32, [&](std::size_t i) {
+    const ImplicitSideCase k{c.x, circles[i % nc], circles[(i / nc) % nc], circles[i / (nc * nc)]};
+    compare("implicit_side", CheckPredicateCase(k), Describe(k));
+  });
+  ForSample(s, edges.size() * nc * nc, 24, [&](std::size_t i) {
+    const Edge& e = edges[i / (nc * nc)];
+    const CompareAlongArcCase k{c.x, e.a, e.b, circles[i % nc], circles[(i / nc) % nc]};
+    compare("compare_along_arc", CheckPredicateCase(k), Describe(k));
+  });
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// split
+
+std::string PolygonText(std::span<const Vec3> p) {
+  std::string out;
+  for (const Vec3& v : p)
+    out += "  " + HexDouble(v.x) + " " + HexDouble(v.y) + " " + HexDouble(v.z) + "\n";
+  return out;
+}
+
+CheckResult CheckSplit(const FuzzCase& c, const CheckOptions&) {
+  CheckResult r;
+  r.name = "split";
+  SplitMixStream s = Stream(c, 0x73706c74ULL);
+  const std::size_t m = c.faces.size();
+  int done = 0;
+  for (int tries = 0; tries < 64 && done < 4 && m >= 2; ++tries) {
+    const std::size_t i = s.Next() % m, j = s.Next() % m;
+    if (i == j) continue;
+    const std::vector<Vec3>& poly = c.faces[i].vertices;
+    const std::vector<Vec3>& pl = c.faces[j].vertices;
+    bool pos = false, neg = false;
+    for (const Vec3& v : poly) {
+      const Sign o = robust::Orient(pl[0], pl[1], pl[2], v);
+      pos |= o == Sign::Positive;
+      neg |= o == Sign::Negative;
+    }
+    if (!pos || !neg) continue;
+    ++done;
+    r.applied = true;
+    ++r.comparisons;
+    try {
+      const hemisphere::PlaneSplit ours = hemisphere::SplitByPlane(poly, pl[0], pl[1], pl[2]);
+      const SplitCheck k = CheckSplitAgainstCgal(poly, pl[0], pl[1], pl[2], ours);
+      if (!k.agrees) {
+        Disagree(r, "face " + std::to_string(i) + " split by the plane of face " +
+                        std::to_string(j) + ": " + k.detail);
+      }
+    } catch (const std::exception& e) {
+      Disagree(r, "face " + std::to_string(i) + " by face " + std::to_string(j) + ": " +
+                      ErrorText(e) + "\n" + PolygonText(poly));
+    }
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// clip_nef
+
+CheckResult CheckClipNef(const FuzzCase& c, const CheckOptions& options) {
+  CheckResult r;
+  r.name = "clip_nef";
+  if (!options.nef || c.faces.size() < 2) return r;
+  SplitMixStream s = Stream(c, 0x6e6566ULL);
+  const std::size_t m = c.faces.size();
+  for (int tries = 0; tries < 16; ++tries) {
+    const std::size_t i = s.Next() % m, j = s.Next() % m;
+    if (i == j) continue;
+    auto a = ConvexClipPolygon(c.x, c.faces[i].vertices);
+    auto b = ConvexClipPolygon(c.x, c.faces[j].vertices);
+    if (!a || !b) continue;
+    a->clip_to_horizon = b->clip_to_horizon = true;
+    ClipPair pair{c.x, c.n, *a, *b};
+    r.applied = true;
+    ++r.comparisons;
+    const ClipCheck k = CheckAgainstNef(pair);
+    const std::string verdict = NefDisagreement(k);
+    if (!verdict.empty()) {
+      Disagree(r, "faces " + std::to_string(i) + " and " + std::to_string(j) + ":\n" + verdict +
+                      Describe(pair));
+    }
+    break;
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// visibility
+
+std::vector<hemisphere::SceneFace> SceneFaces(const FuzzCase& c) {
+  std::vector<hemisphere::SceneFace> faces;
+  for (std::size_t i = 0; i < c.faces.size(); ++i) {
+    faces.push_back(
+        hemisphere::SceneFace{c.faces[i].vertices, static_cast<int>(i), c.faces[i].radiosity});
+  }
+  return faces;
+}
+
+using FragmentMap = std::map<std::pair<int, bool>, double>;
+FragmentMap Fragments(const hemisphere::PointIrradiance& p) {
+  FragmentMap m;
+  for (const hemisphere::FaceFragment& f : p.fragments) m[{f.face, f.front}] += f.form_factor;
+  return m;
+}
+
+void Invariants(CheckResult& r, const hemisphere::PointIrradiance& p, bool closed,
+                const char* run) {
+  const std::string tag = std::string(" (") + run + ")";
+  ++r.comparisons;
+  if (!(p.covered >= -kVisibilityTolerance && p.covered <= 1.0 + kVisibilityTolerance)) {
+    Disagree(r, "covered = " + Num(p.covered) + " outside [0, 1]" + tag);
+  }
+  double sum = 0.0;
+  for (const hemisphere::FaceFragment& f : p.fragments) {
+    sum += f.form_factor;
+    ++r.comparisons;
+    if (!(f.form_factor >= -kVisibilityTolerance) || !(f.solid_angle >= -kVisibilityTolerance)) {
+      Disagree(r, "face " + std::to_string(f.face) + ": negative fragment (form factor " +
+                      Num(f.form_factor) + ", solid angle " + Num(f.solid_angle) + ")" + tag);
+    }
+  }
+  ++r.comparisons;
+  if (!(std::fabs(sum - p.covered) <= kVisibilityTolerance)) {
+    Disagree(r, "covered = " + Num(p.covered) + " but the fragments sum to " + Num(sum) + tag);
+  }
+  if (closed) {
+    ++r.comparisons;
+    if (!(std::fabs(p.covered - 1.0) <= kVisibilityTolerance)) {
+      Disagree(r, "closed scene: covered = " + Num(p.covered) +
+                      ", |covered - 1| = " + Num(std::fabs(p.covered - 1.0)) + " > 1e-12" + tag);
+    }
+  }
+}
+
+// The answers for two orders of the same faces: the same covered and per-face form factors to
+// 1e-12, the same H to 1e-12 relative (plus 1e-12 times the largest radiosity).
+void CompareOrders(CheckResult& r, const FuzzCase& c, const hemisphere::PointIrradiance& p1,
+                   const hemisphere::PointIrradiance& p2, const char* how) {
+  const std::string after = std::string(" (given order vs ") + how + ")";
+  ++r.comparisons;
+  if (!(std::fabs(p1.covered - p2.covered) <= kVisibilityTolerance)) {
+    Disagree(r, "order dependence: covered " + Num(p1.covered) + " vs " + Num(p2.covered) + after);
+  }
+  const FragmentMap f1 = Fragments(p1), f2 = Fragments(p2);
+  FragmentMap all = f1;
+  all.insert(f2.begin(), f2.end());
+  for (const auto& entry : all) {
+    const auto& key = entry.first;
+    const auto a = f1.find(key), b = f2.find(key);
+    const double va = a == f1.end() ? 0.0 : a->second, vb = b == f2.end() ? 0.0 : b->second;
+    ++r.comparisons;
+    if (!(std::fabs(va - vb) <= kVisibilityTolerance)) {
+      Disagree(r, "order dependence: face " + std::to_string(key.first) +
+                      (key.second ? " (front)" : " (back)") + " form factor " + Num(va) + " vs " +
+                      Num(vb) + after);
+    }
+  }
+  double bmax = 0.0;
+  for (const FuzzFace& f : c.faces) {
+    bmax = std::max({bmax, f.radiosity.x, f.radiosity.y, f.radiosity.z});
+  }
+  for (int k = 0; k < 3; ++k) {
+    ++r.comparisons;
+    const double h1 = p1.H[k], h2 = p2.H[k];
+    const double tol = kVisibilityTolerance * (std::max(std::fabs(h1), std::fabs(h2)) + bmax);
+    if (!(std::fabs(h1 - h2) <= tol)) {
+      Disagree(r, "order dependence: H[" + std::to_string(k) + "] " + Num(h1) + " vs " + Num(h2) +
+                      after);
+    }
+  }
+}
+
+CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
+  CheckResult r;
+  r.name = "visibility";
+  if (c.faces.empty()) return r;
+  r.applied = true;
+  hemisphere::IrradianceOptions opt;
+  opt.want_fragments = true;
+  std::vector<hemisphere::SceneFace> faces = SceneFaces(c);
+  hemisphere::PointIrradiance p1, p2;
+  try {
+    p1 = hemisphere::Irradiance(hemisphere::ExactScene(faces), c.x, c.n, opt);
+  } catch (const std::exception& e) {
+    ++r.comparisons;
+    Disagree(r, "Irradiance threw on a valid case: " + ErrorText(e));
+    return r;
+  }
+  // Two other orders: reversed (which survives the minimiser's removal of unrelated faces) and
+  // shuffled, each with every vertex list rotated by one or by a random amount.
+  Invariants(r, p1, c.closed, "as given");
+  SplitMixStream s = Stream(c, 0x73687566ULL);
+  for (int variant = 0; variant < 2; ++variant) {
+    std::vector<hemisphere::SceneFace> other = faces;
+    if (variant == 0) {
+      std::reverse(other.begin(), other.end());
+    } else {
+      for (std::size_t i = other.size(); i > 1; --i) std::swap(other[i - 1], other[s.Next() % i]);
+    }
+    for (hemisphere::SceneFace& f : other) {
+      const std::size_t k = variant == 0 ? 1 : s.Next() % f.vertices.size();
+      std::rotate(f.vertices.begin(), f.vertices.begin() + static_cast<long>(k), f.vertices.end());
+    }
+    const char* how = variant == 0 ? "reversed" : "shuffled";
+    try {
+      p2 = hemisphere::Irradiance(hemisphere::ExactScene(other), c.x, c.n, opt);
+    } catch (const std::exception& e) {
+      ++r.comparisons;
+      Disagree(r, std::string("Irradiance threw on the ") + how + " case: " + ErrorText(e));
+      return r;
+    }
+    Invariants(r, p2, c.closed, how);
+    CompareOrders(r, c, p1, p2, how);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// lone_emitter, parallel_rectangles
+
+bool MeasureAgrees(double ours, double ref, double perimeter, std::string* why) {
+  const double tol = kMeasureRelative * std::fabs(ref) + kMeasurePerimeter * perimeter;
+  if (std::fabs(ours - ref) <= tol) return true;
+  if (why) {
+    *why = "ours " + Num(ours) + ", reference " + Num(ref) + ", difference " +
+           Num(std::fabs(ours - ref)) + " > tolerance " + Num(tol);
+  }
+  return false;
+}
+
+// Exactly planar: every vertex on the plane of some non-collinear vertex triple (robust::Orient
+// decides both; a triple is collinear when it has zero orientation with three points off it in
+// independent directions).
+bool ExactlyPlanar(const std::vector<Vec3>& v) {
+  for (std::size_t t = 1; t + 1 < v.size(); ++t) {
+    bool collinear = true;
+    for (int k = 0; k < 3 && collinear; ++k) {
+      Vec3 q = v[0];
+      q[k] += std::max(1.0, std::fabs(q[k]));
+      collinear = robust::Orient(v[0], v[t], v[t + 1], q) == Sign::Zero;
+    }
+    if (collinear) continue;
+    for (const Vec3& q : v) {
+      if (robust::Orient(v[0], v[t], v[t + 1], q) != Sign::Zero) return false;
+    }
+    return true;
+  }
+  return false;
+}
+
+CheckResult CheckLoneEmitter(const FuzzCase& c, const CheckOptions&) {
+  CheckResult r;
+  r.name = "lone_emitter";
+  SplitMixStream s = Stream(c, 0x6c6f6e65ULL);
+  const std::size_t m = c.faces.size();
+  int done = 0;
+  for (int tries = 0; tries < 8 && done < 3 && m > 0; ++tries) {
+    const std::size_t i = s.Next() % m;
+    const std::vector<Vec3>& v = c.faces[i].vertices;
+    if (!ExactlyPlanar(v)) continue;
+    LoneEmitterReference ref;
+    try {
+      ref = ReferenceLoneEmitter(c.x, c.n, v);
+    } catch (const std::exception&) {
+      continue;  // outside the reference's preconditions
+    }
+    if (!ref.edge_on && !ConvexClipPolygon(c.x, v)) continue;  // the reference needs convexity
+    ++done;
+    r.applied = true;
+    const std::string face = "face " + std::to_string(i) + " alone: ";
+    hemisphere::PointIrradiance p;
+    try {
+      hemisphere::IrradianceOptions opt;
+      opt.want_fragments = true;
+      p = hemisphere::Irradiance(hemisphere::ExactScene({hemisphere::SceneFace{v, 0, Vec3(1.0)}}),
+                                 c.x, c.n, opt);
+    } catch (const std::exception& e) {
+      ++r.comparisons;
+      Disagree(r, face + "Irradiance threw: " + ErrorText(e));
+      continue;
+    }
+    const double perimeter = AngularPerimeter(c.x, v);
+    double ff = 0.0, sa = 0.0;
+    bool front = ref.front;
+    for (const hemisphere::FaceFragment& f : p.fragments) {
+      ff += f.form_factor;
+      sa += f.solid_angle;
+      front = f.front;
+    }
+    std::string why;
+    r.comparisons += 4;
+    if (ref.edge_on) {
+      if (!p.fragments.empty() || p.H != Vec3(0.0)) {
+        Disagree(r, face + "edge-on, but ours has a fragment (form factor " + Num(ff) + ")");
+      }
+      continue;
+    }
+    if (!p.fragments.empty() && front != ref.front) {
+      std::string what = face;
+      what += front ? "ours sees its front, the reference its back"
+                    : "ours sees its back, the reference its front";
+      Disagree(r, what);
+    }
+    if (!MeasureAgrees(ff, ref.form_factor, perimeter, &why))
+      Disagree(r, face + "form factor: " + why);
+    if (!MeasureAgrees(sa, ref.solid_angle, perimeter, &why))
+      Disagree(r, face + "solid angle: " + why);
+    const double h = ref.front ? ref.form_factor : 0.0;
+    if (!MeasureAgrees(p.H.x, h, perimeter, &why)) Disagree(r, face + "H: " + why);
+  }
+  return r;
+}
+
+CheckResult CheckParallelRectangles(const FuzzCase& c, const CheckOptions&) {
+  CheckResult r;
+  r.name = "parallel_rectangles";
+  if (!c.parallel_rectangles) return r;
+  r.applied = true;
+  ++r.comparisons;
+  std::vector<std::vector<Vec3>> faces;
+  double perimeter = 0.0;
+  for (const FuzzFace& f : c.faces) {
+    faces.push_back(f.vertices);
+    perimeter += AngularPerimeter(c.x, f.vertices);
+  }
+  std::string why_not;
+  const std::optional<double> ref =
+      ReferenceParallelRectangles(c.x, c.n, faces, c.emitter, &why_not);
+  if (!ref) {
+    Disagree(r, "the case is marked parallel_rectangles but the reference's preconditions fail: " +
+                    why_not);
+    return r;
+  }
+  double ours = 0.0;
+  try {
+    hemisphere::IrradianceOptions opt;
+    opt.want_fragments = true;
+    const hemisphere::PointIrradiance p =
+        hemisphere::Irradiance(hemisphere::ExactScene(SceneFaces(c)), c.x, c.n, opt);
+    for (const hemisphere::FaceFragment& f : p.fragments) {
+      if (f.face == static_cast<int>(c.emitter) && f.front) ours += f.form_factor;
+    }
+  } catch (const std::exception& e) {
+    Disagree(r, "Irradiance threw: " + ErrorText(e));
+    return r;
+  }
+  std::string why;
+  if (!MeasureAgrees(ours, *ref, perimeter, &why))
+    Disagree(r, "visible emitter form factor: " + why);
+  return r;
+}
+
+constexpr CheckSpec kChecks[] = {
+    {"predicates", CheckPredicates},    {"split", CheckSplit},
+    {"clip_nef", CheckClipNef},         {"visibility", CheckVisibility},
+    {"lone_emitter", CheckLoneEmitter}, {"parallel_rectangles", CheckParallelRectangles},
+};
+
+}  // namespace
+
+std::span<const CheckSpec> AllChecks() { return kChecks; }
+
+const CheckSpec* FindCheck(std::string_view name) {
+  for (const CheckSpec& k : kChecks) {
+    if (name == k.name) return &k;
+  }
+  return nullptr;
+}
+
+double AngularPerimeter(const Vec3& x, std::span<const Vec3> polygon) {
+  const std::size_t m = polygon.size();
+  std::vector<Vec3> d(m);
+  double big = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    d[i] = polygon[i] - x;
+    big = std::max({big, std::fabs(d[i].x), std::fabs(d[i].y), std::fabs(d[i].z)});
+  }
+  if (!(big > 0.0) || !std::isfinite(big)) return 0.0;
+  int e = 0;
+  std::frexp(big, &e);
+  double p = 0.0;
+  for (Vec3& v : d) v = Vec3(std::ldexp(v.x, -e), std::ldexp(v.y, -e), std::ldexp(v.z, -e));
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec3& a = d[i];
+    const Vec3& b = d[(i + 1) % m];
+    p += std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+  }
+  return p;
+}
+
+}  // namespace nusselt::verify

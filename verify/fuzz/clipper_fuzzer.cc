@@ -21,7 +21,8 @@
 // ## Preconditions (filtered with the library's own exact functions)
 //
 // A polygon that is spherically convex (every vertex on the closed positive side of every edge
-// circle, in one of its two orders) and structurally valid goes through the convex pipeline:
+// circle, in one of its two orders, and smaller than a hemisphere) and structurally valid goes
+// through the convex pipeline:
 // ClipToHemisphere gives its part above the horizon, a region in the hemisphere of n. Any other
 // polygon is used as a region when IsValid(x, r, n) holds (every vertex in the closed hemisphere)
 // and, after reversing it if its left side contains the directions below the horizon, Topology
@@ -380,13 +381,20 @@ struct Polygon {
 };
 
 // Spherically convex in the given order: every point on the closed positive side of every edge
-// circle, and a structurally valid loop (no crossing, no repeated vertex, edges shorter than pi).
+// circle and some point strictly on it (so the polygon is smaller than a hemisphere, as every
+// scene polygon seen from a point off its plane is: ConvexPolygon edges are shorter than pi, and
+// a whole hemisphere would clip to a lune with edges of exactly pi), and a structurally valid
+// loop (no crossing, no repeated vertex, edges shorter than pi).
 bool Convex(const Context& c, const std::vector<Vec3>& p) {
   const std::size_t m = p.size();
   for (std::size_t i = 0; i < m; ++i) {
+    bool positive = false;
     for (std::size_t j = 0; j < m; ++j) {
-      if (nusselt::robust::Orient(c.x, p[i], p[(i + 1) % m], p[j]) == Sign::Negative) return false;
+      const Sign s = nusselt::robust::Orient(c.x, p[i], p[(i + 1) % m], p[j]);
+      if (s == Sign::Negative) return false;
+      positive = positive || s == Sign::Positive;
     }
+    if (!positive) return false;
   }
   return h::IsValid(c.x, h::RegionFromPoints(p));
 }

@@ -462,7 +462,13 @@ namespace {
 
 using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
 
-double Norm(const Vec3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+// Euclidean norm without overflow or underflow of the squares (scaled by the largest component).
+double Norm(const Vec3& v) {
+  const double m = std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
+  if (m == 0.0 || !std::isfinite(m)) return m;
+  const Vec3 u = v / m;
+  return m * std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+}
 
 struct CrossingBound {
   Vec3 beta;  // per-coordinate bound on |q - P*|
@@ -587,6 +593,18 @@ SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, 
   QV va_residual{Q(0), Q(0), Q(0)};  // VA2(front*) + VA2(back*)
   QV va_ours{Q(0), Q(0), Q(0)};      // VA2(front) + VA2(back)
   double tol = 0.0;
+  // 2^-e with 2^e above every |coordinate| of the polygon and the plane points (see below).
+  double area_scale = 1.0;
+  {
+    double mc = 0.0;
+    for (const Vec3& v : polygon)
+      mc = std::fmax(mc, std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z))));
+    for (const Vec3* v : {&p0, &p1, &p2})
+      mc = std::fmax(mc, std::fmax(std::fabs(v->x), std::fmax(std::fabs(v->y), std::fabs(v->z))));
+    int e = 0;
+    if (mc > 0.0) std::frexp(mc, &e);
+    area_scale = std::ldexp(1.0, -e);
+  }
   for (const int keep : {1, -1}) {
     const std::vector<Vec3>& list = keep > 0 ? ours.front : ours.back;
     const char* name = keep > 0 ? "front" : "back";
@@ -672,7 +690,10 @@ SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, 
       const auto beta_norm = [&](std::size_t i) {
         return slots[(i + matched) % l].crossing ? Norm(bounds[i].beta) : 0.0;
       };
-      tol += Norm(bounds[p].beta) * (Norm(list[pn] - list[pp]) + beta_norm(pp) + beta_norm(pn));
+      // Scaled by 2^-2e (area_scale) so that products of two lengths at |coordinates| up to
+      // 2^1023 stay finite; dn below is scaled the same way, exactly.
+      tol += (Norm(bounds[p].beta) * area_scale) *
+             ((Norm(list[pn] - list[pp]) + beta_norm(pp) + beta_norm(pn)) * area_scale);
     }
   }
   // R = VA2(front*) + VA2(back*) - VA2(polygon), exactly: the chords between the points on the
@@ -688,7 +709,9 @@ SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, 
     return fail("internal: the exact split does not conserve the vector area");
   }
   // |VA2(front) + VA2(back) - VA2(polygon) - R| <= T (derivation above).
-  const QV diff = Sub(va_ours, va_residual);
+  QV diff = Sub(va_ours, va_residual);
+  const Q scale2 = Q(area_scale) * Q(area_scale);
+  diff = QV{diff.x * scale2, diff.y * scale2, diff.z * scale2};
   const double dn =
       Norm(Vec3(CGAL::to_double(diff.x), CGAL::to_double(diff.y), CGAL::to_double(diff.z)));
   tol = tol * (1.0 + 0x1p-20) + kTiny;

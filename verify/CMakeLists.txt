@@ -77,6 +77,27 @@ if(NUSSELT_BUILD_TESTS)
   add_test(NAME verify_clip_cli_bad_class
            COMMAND sh -c "\"$1\" clip --pairs 1 --class nope; test $? -eq 2" sh
                    $<TARGET_FILE:nusselt-verify>)
+  # The fuzz campaign, short, on the classes that pass (near has open disagreements, see
+  # verify/regressions/open/README.md), and the reproducers of fixed bugs replayed.
+  add_test(NAME verify_fuzz_cli
+           COMMAND nusselt-verify fuzz --seconds 15 --seed 1 --threads 2 --no-progress
+                   --class coplanar --class touching --class interpenetrating --class scene
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-out)
+  set_tests_properties(verify_fuzz_cli PROPERTIES TIMEOUT 300)
+  file(GLOB nusselt_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*.json)
+  foreach(f ${nusselt_regressions})
+    get_filename_component(name ${f} NAME_WE)
+    add_test(NAME verify_replay_${name} COMMAND nusselt-verify replay ${f})
+  endforeach()
+  # An open disagreement replays as one (exit status 1): the reproducers stay meaningful.
+  add_test(NAME verify_replay_open_reproduces
+           COMMAND sh -c "\"$1\" replay \"$2\" >/dev/null; test $? -eq 1" sh
+                   $<TARGET_FILE:nusselt-verify>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions/open/near-huge-close-covered-above-one.json)
+  # A malformed reproducer is an I/O error naming the file (exit status 3).
+  add_test(NAME verify_replay_bad_file
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test/replay_bad_file.sh $<TARGET_FILE:nusselt-verify>
+                   ${CMAKE_CURRENT_BINARY_DIR}/replay-bad)
   # A bad class is a usage error (exit status 2, not 0).
   add_test(NAME verify_predicates_cli_bad_class
            COMMAND sh -c "\"$1\" predicates --cases 10 --class Q; test $? -eq 2" sh

@@ -1,6 +1,7 @@
 // hemisphere/src/irradiance.cc
 #include "nusselt/hemisphere/irradiance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -96,6 +97,11 @@ PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n
     // skipped (polygon_bsp.h: split pieces lie in their face's plane up to rounding only).
     const robust::Sign side = robust::Orient(piece.plane[0], piece.plane[1], piece.plane[2], x);
     if (side == robust::Sign::Zero) return true;
+    // A piece with a vertex at x (a rounded split point can land there) lies, as a planar
+    // polygon, in a plane through x: edge-on.
+    if (std::find(piece.vertices.begin(), piece.vertices.end(), x) != piece.vertices.end()) {
+      return true;
+    }
     const Projection pr = ProjectConvex(x, piece.vertices);
     if (pr.polygon.empty() || pr.front_facing != (side == robust::Sign::Positive)) return true;
     if (!pr.front_facing && options.cull_backfaces) return true;

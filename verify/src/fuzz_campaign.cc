@@ -84,6 +84,7 @@ void FuzzClassOutcome::Add(const FuzzClassOutcome& o, std::size_t max_findings) 
     q.cases += t.cases;
     q.comparisons += t.comparisons;
     q.disagreements += t.disagreements;
+    q.skipped += t.skipped;
   }
   for (const auto& [k, n] : o.variants) variants[k] += n;
   for (const Finding& f : o.findings) {
@@ -231,6 +232,7 @@ FuzzResult RunFuzzCampaign(const FuzzOptions& options) {
         q.cases += r.applied;
         q.comparisons += r.comparisons;
         q.disagreements += r.disagreement_count > 0;
+        q.skipped += r.skipped;
         o.comparisons += r.comparisons;
         if (r.disagreement_count > 0 && !bad) {
           bad = true;
@@ -372,7 +374,9 @@ std::string SummaryMarkdown(const FuzzResult& r) {
         s << " — |";
       } else {
         s << " " << it->second.cases << " / " << it->second.comparisons << " / "
-          << it->second.disagreements << " |";
+          << it->second.disagreements;
+        if (it->second.skipped > 0) s << " (" << it->second.skipped << " partly skipped)";
+        s << " |";
       }
     }
     s << "\n";

@@ -66,6 +66,7 @@ struct FuzzOptions {
 
 struct CheckTally {
   std::uint64_t cases = 0, comparisons = 0, disagreements = 0;
+  std::uint64_t skipped = 0;  // cases where part of the check did not apply (CheckResult)
 };
 
 struct Finding {

@@ -17,6 +17,7 @@
 #include "nef_check.h"
 #include "nusselt/hemisphere/irradiance.h"
 #include "nusselt/hemisphere/polygon_bsp.h"
+#include "nusselt/robust/constructions.h"
 #include "nusselt/robust/error.h"
 #include "predicate_campaign.h"
 #include "rng.h"
@@ -297,6 +298,57 @@ void CompareOrders(CheckResult& r, const FuzzCase& c, const hemisphere::PointIrr
   }
 }
 
+// How much the 3D BSP's rounded splits can move geometry, relative to x's distance from the
+// split face: the largest, over faces i whose vertices the plane of a face j strictly separates
+// (what the BSP may split), of delta / dist(x, plane of i), delta a first-order estimate of the
+// position error of a crossing point (the error of t = A / (A - B) from the rounding of A and B,
+// times the edge length, plus the rounding of the point). Where it exceeds 1e-12 the pieces as
+// built differ from the faces by more than the order comparisons' tolerance as seen from x —
+// nearly parallel planes (a few ulps apart) or huge faces close to x — and visibility compares
+// no orders (the design rounds split points once, polygon_bsp.h); 0 when nothing is split.
+double SplitConditioning(const FuzzCase& c) {
+  const auto inf_norm = [](const Vec3& v) {
+    return std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
+  };
+  double worst = 0.0;
+  for (std::size_t j = 0; j < c.faces.size(); ++j) {
+    const std::vector<Vec3>& pl = c.faces[j].vertices;
+    const Vec3 nj = robust::CircleNormal(pl[0], GreatCircle::Edge(pl[1], pl[2]));
+    if (nj == Vec3(0.0)) continue;
+    for (std::size_t i = 0; i < c.faces.size(); ++i) {
+      if (i == j) continue;
+      const std::vector<Vec3>& v = c.faces[i].vertices;
+      std::vector<Sign> s(v.size());
+      bool pos = false, neg = false;
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        s[k] = robust::Orient(pl[0], pl[1], pl[2], v[k]);
+        pos |= s[k] == Sign::Positive;
+        neg |= s[k] == Sign::Negative;
+      }
+      if (!pos || !neg) continue;
+      const Vec3 ni = robust::CircleNormal(v[0], GreatCircle::Edge(v[1], v[2]));
+      const double nn = glm::length(ni / inf_norm(ni));
+      const double dist = std::fabs(glm::dot(ni / inf_norm(ni), c.x - v[0])) / nn;
+      if (!(dist > 0.0)) continue;  // x in the face's plane: its pieces are edge-on
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        const std::size_t l = (k + 1) % v.size();
+        if (s[k] == Sign::Zero || s[l] == Sign::Zero || s[k] == s[l]) continue;
+        const Vec3 ea = v[k] - pl[0], eb = v[l] - pl[0];
+        const double a = glm::dot(nj, ea), b = glm::dot(nj, eb);
+        const Vec3 an = glm::abs(nj);
+        const double da = 4 * kEps * glm::dot(an, glm::abs(ea)) + kEps * std::fabs(a);
+        const double db = 4 * kEps * glm::dot(an, glm::abs(eb)) + kEps * std::fabs(b);
+        const double gap = std::fabs(a - b);
+        const double dt = gap > da + db ? (da + db) / (gap - da - db) : 1.0;
+        const double delta = std::fmin(dt, 1.0) * inf_norm(v[l] - v[k]) +
+                             2 * kEps * std::fmax(inf_norm(v[k]), inf_norm(v[l]));
+        worst = std::fmax(worst, delta / dist);
+      }
+    }
+  }
+  return worst;
+}
+
 CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
   CheckResult r;
   r.name = "visibility";
@@ -316,6 +368,8 @@ CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
   // Two other orders: reversed (which survives the minimiser's removal of unrelated faces) and
   // shuffled, each with every vertex list rotated by one or by a random amount.
   Invariants(r, p1, c.closed, "as given");
+  const bool compare_orders = !(SplitConditioning(c) > kVisibilityTolerance);
+  if (!compare_orders) ++r.skipped;
   SplitMixStream s = Stream(c, 0x73687566ULL);
   for (int variant = 0; variant < 2; ++variant) {
     std::vector<hemisphere::SceneFace> other = faces;
@@ -337,7 +391,7 @@ CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
       return r;
     }
     Invariants(r, p2, c.closed, how);
-    CompareOrders(r, c, p1, p2, how);
+    if (compare_orders) CompareOrders(r, c, p1, p2, how);
   }
   return r;
 }

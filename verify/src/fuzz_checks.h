@@ -20,7 +20,12 @@
 //                        form factor and per-face form factors to 1e-12, the same H to 1e-12
 //                        relative (plus 1e-12 times the largest radiosity); the invariants
 //                        0 <= covered <= 1, covered = sum of the fragments; for closed cases
-//                        |covered - 1| <= 1e-12;
+//                        |covered - 1| <= 1e-12. The order comparisons are skipped (and counted)
+//                        where the BSP's rounded split points move geometry by more than 1e-12
+//                        of x's distance from the split face (nearly parallel planes a few ulps
+//                        apart, huge faces close to x): split points are constructions rounded
+//                        once by design (polygon_bsp.h), and there the pieces as built differ
+//                        from the faces by more than the tolerance;
 //   lone_emitter         single faces as the only polygon of a scene: Irradiance's form factor,
 //                        solid angle and H against Lambert's formula on the exactly
 //                        horizon-clipped polygon in MPFR (fuzz_reference.h);
@@ -56,6 +61,10 @@ struct CheckResult {
   std::uint64_t comparisons = 0;
   std::vector<std::string> disagreements;  // at most a few, each self-contained (hex floats)
   std::uint64_t disagreement_count = 0;    // all of them
+  // Cases where part of the check could not apply: visibility's order comparisons on cases
+  // whose rounded 3D splits move geometry by more than 1e-12 of x's distance (fuzz_checks.cc,
+  // SplitConditioning).
+  std::uint64_t skipped = 0;
 };
 
 struct CheckOptions {

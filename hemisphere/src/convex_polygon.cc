@@ -17,9 +17,48 @@ Sign SphericalVertex::SideOf(const Vec3& x, const GreatCircle& c) const {
   return sign < 0 ? -s : s;
 }
 
+namespace {
+
+// Two edge circles through a common scene point q meet at +-(q - x), exactly: with
+// n1 = s1 (q' x u1), n2 = s2 (q' x u2) (q' = q - x, u_i = the other endpoint minus x, s_i = +1
+// when q is the circle's first point), n1 x n2 = s1 s2 det(q', u1, u2) q'. The rounded cross
+// product of the two normals loses the direction entirely when the circles nearly coincide (a
+// split piece with three nearly collinear vertices: the fuzz campaign found a fragment vertex
+// below the horizon and 7e-6 of a closed room counted twice). Returns false when the circles
+// share no endpoint or the sign is zero.
+bool SharedEndpointDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
+                             Vec3* d) {
+  if (c1.is_plane() || c2.is_plane()) return false;
+  const Vec3* q = nullptr;
+  int s1 = 1, s2 = 1;
+  Vec3 u1, u2;
+  for (int i = 0; i < 2 && !q; ++i) {
+    for (int j = 0; j < 2 && !q; ++j) {
+      const Vec3& p1 = i == 0 ? c1.a() : c1.b();
+      const Vec3& p2 = j == 0 ? c2.a() : c2.b();
+      if (p1 == p2) {
+        q = &p1;
+        s1 = i == 0 ? 1 : -1;
+        s2 = j == 0 ? 1 : -1;
+        u1 = i == 0 ? c1.b() : c1.a();
+        u2 = j == 0 ? c2.b() : c2.a();
+      }
+    }
+  }
+  if (!q) return false;
+  const int o = static_cast<int>(robust::Orient(x, *q, u1, u2));
+  if (o == 0) return false;
+  *d = (s1 * s2 * o > 0) ? *q - x : x - *q;
+  return true;
+}
+
+}  // namespace
+
 Vec3 SphericalVertex::Direction(const Vec3& x) const {
   if (is_explicit) return p - x;
-  Vec3 d = robust::ImplicitDirection(x, c1, c2);
+  Vec3 d;
+  if (SharedEndpointDirection(x, c1, c2, &d)) return sign < 0 ? -d : d;
+  d = robust::ImplicitDirection(x, c1, c2);
   if (sign < 0) d = -d;
   // Scale by a power of two (exactly) to the length scale of the circle's defining points, so
   // that the fragment's directions have comparable lengths (form_factor.h, kappa).

@@ -77,10 +77,23 @@ Prepared Prepare(std::span<const Vec3> v) {
       break;
     }
   }
-  // Newell normal (rounded; it only orders the candidate axes), as a fan from a.
+  // Newell normal (rounded; it only orders the candidate axes), as a fan from a. The edge vectors
+  // are scaled by a common power of two first: at 1e-198 their products underflowed to zero, the
+  // axis order fell back to x, and a thin face was projected edge-on and reported as not simple
+  // (found by the fuzz campaign).
+  double big = 0.0;
+  for (std::size_t k : p.idx) {
+    const Vec3 e = v[k] - a;
+    big = std::fmax(big, std::fmax(std::fabs(e.x), std::fmax(std::fabs(e.y), std::fabs(e.z))));
+  }
+  int scale = 0;
+  if (big > 0.0 && std::isfinite(big)) std::frexp(big, &scale);
+  const auto scaled = [&](const Vec3& e) {
+    return Vec3(std::ldexp(e.x, -scale), std::ldexp(e.y, -scale), std::ldexp(e.z, -scale));
+  };
   Vec3 n(0.0);
   for (std::size_t k = 1; k + 1 < p.idx.size(); ++k) {
-    const Vec3 e1 = v[p.idx[k]] - a, e2 = v[p.idx[k + 1]] - a;
+    const Vec3 e1 = scaled(v[p.idx[k]] - a), e2 = scaled(v[p.idx[k + 1]] - a);
     n += Vec3(e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x);
   }
   std::array<int, 3> order{0, 1, 2};

@@ -3,6 +3,7 @@
 
 #include <climits>
 #include <cmath>
+#include <initializer_list>
 
 #include "double_double.h"
 
@@ -67,7 +68,18 @@ Vec3 CircleNormal(const Vec3& x, const GreatCircle& c) {
 
 Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2) {
   namespace dd = internal::dd;
-  const DDVec a = Normal(x, c1), b = Normal(x, c2);
+  DDVec a = Normal(x, c1), b = Normal(x, c2);
+  // A normal can be far smaller than its (scaled) inputs: an edge from a point 1e178 away to one
+  // at distance 1 (the fuzz campaign: the cross product of two such normals underflowed to a
+  // zero direction). Each normal far outside [2^-240, 2^240] is scaled by its own power of two.
+  for (DDVec* v : {&a, &b}) {
+    DD parts[3] = {v->x, v->y, v->z};
+    const int e = MaxExponent(parts, 3);
+    if (e != INT_MIN && (e > 2 * kRange || e < -2 * kRange)) {
+      ScaleDown(parts, 3, e);
+      *v = DDVec{parts[0], parts[1], parts[2]};
+    }
+  }
   return Vec3(Round(dd::Sub(dd::Mul(a.y, b.z), dd::Mul(a.z, b.y))),
               Round(dd::Sub(dd::Mul(a.z, b.x), dd::Mul(a.x, b.z))),
               Round(dd::Sub(dd::Mul(a.x, b.y), dd::Mul(a.y, b.x))));

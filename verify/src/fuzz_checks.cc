@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "clip_campaign.h"
 #include "fuzz_reference.h"
 #include "nef_check.h"
+#include "nusselt/hemisphere/face_decomposition.h"
 #include "nusselt/hemisphere/irradiance.h"
 #include "nusselt/hemisphere/polygon_bsp.h"
 #include "nusselt/robust/constructions.h"
@@ -298,6 +300,26 @@ void CompareOrders(CheckResult& r, const FuzzCase& c, const hemisphere::PointIrr
   }
 }
 
+// Exactly planar: every vertex on the plane of some non-collinear vertex triple (robust::Orient
+// decides both; a triple is collinear when it has zero orientation with three points off it in
+// independent directions).
+bool ExactlyPlanar(const std::vector<Vec3>& v) {
+  for (std::size_t t = 1; t + 1 < v.size(); ++t) {
+    bool collinear = true;
+    for (int k = 0; k < 3 && collinear; ++k) {
+      Vec3 q = v[0];
+      q[k] += std::max(1.0, std::fabs(q[k]));
+      collinear = robust::Orient(v[0], v[t], v[t + 1], q) == Sign::Zero;
+    }
+    if (collinear) continue;
+    for (const Vec3& q : v) {
+      if (robust::Orient(v[0], v[t], v[t + 1], q) != Sign::Zero) return false;
+    }
+    return true;
+  }
+  return false;
+}
+
 // How much the 3D BSP's rounded splits can move geometry, relative to x's distance from the
 // split face: the largest, over faces i whose vertices the plane of a face j strictly separates
 // (what the BSP may split), of delta / dist(x, plane of i), delta a first-order estimate of the
@@ -310,14 +332,25 @@ double SplitConditioning(const FuzzCase& c) {
   const auto inf_norm = [](const Vec3& v) {
     return std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
   };
+  // The exact planar convex pieces the scene is built from (irradiance.h): non-planar faces are
+  // split into triangles there, and the BSP splits pieces by pieces' planes.
+  std::vector<std::vector<Vec3>> pieces;
+  for (const FuzzFace& f : c.faces) {
+    try {
+      for (std::vector<Vec3>& q : hemisphere::ConvexPieces(f.vertices))
+        pieces.push_back(std::move(q));
+    } catch (const std::exception&) {
+      // Visibility reports the face; nothing to estimate here.
+    }
+  }
   double worst = 0.0;
-  for (std::size_t j = 0; j < c.faces.size(); ++j) {
-    const std::vector<Vec3>& pl = c.faces[j].vertices;
+  for (std::size_t j = 0; j < pieces.size(); ++j) {
+    const std::vector<Vec3>& pl = pieces[j];
     const Vec3 nj = robust::CircleNormal(pl[0], GreatCircle::Edge(pl[1], pl[2]));
     if (nj == Vec3(0.0)) continue;
-    for (std::size_t i = 0; i < c.faces.size(); ++i) {
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
       if (i == j) continue;
-      const std::vector<Vec3>& v = c.faces[i].vertices;
+      const std::vector<Vec3>& v = pieces[i];
       std::vector<Sign> s(v.size());
       bool pos = false, neg = false;
       for (std::size_t k = 0; k < v.size(); ++k) {
@@ -326,10 +359,18 @@ double SplitConditioning(const FuzzCase& c) {
         neg |= s[k] == Sign::Negative;
       }
       if (!pos || !neg) continue;
+      // x in the piece's plane: its pieces are edge-on (exact).
+      if (robust::Orient(v[0], v[1], v[2], c.x) == Sign::Zero) continue;
+      // Distance of x from the piece's plane, measured from its vertex nearest to x (the
+      // dot product's rounding is then relative to that distance, not to the coordinates).
+      std::size_t near = 0;
+      for (std::size_t k = 1; k < v.size(); ++k) {
+        if (inf_norm(v[k] - c.x) < inf_norm(v[near] - c.x)) near = k;
+      }
       const Vec3 ni = robust::CircleNormal(v[0], GreatCircle::Edge(v[1], v[2]));
-      const double nn = glm::length(ni / inf_norm(ni));
-      const double dist = std::fabs(glm::dot(ni / inf_norm(ni), c.x - v[0])) / nn;
-      if (!(dist > 0.0)) continue;  // x in the face's plane: its pieces are edge-on
+      const Vec3 nu = ni / inf_norm(ni);
+      const double dist = std::fmax(std::fabs(glm::dot(nu, c.x - v[near])) / glm::length(nu),
+                                    std::numeric_limits<double>::min());
       for (std::size_t k = 0; k < v.size(); ++k) {
         const std::size_t l = (k + 1) % v.size();
         if (s[k] == Sign::Zero || s[l] == Sign::Zero || s[k] == s[l]) continue;
@@ -366,7 +407,8 @@ CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
     return r;
   }
   // Two other orders: reversed (which survives the minimiser's removal of unrelated faces) and
-  // shuffled, each with every vertex list rotated by one or by a random amount.
+  // shuffled, each with every exactly planar face's vertex list rotated by one or by a random
+  // amount.
   Invariants(r, p1, c.closed, "as given");
   const bool compare_orders = !(SplitConditioning(c) > kVisibilityTolerance);
   if (!compare_orders) ++r.skipped;
@@ -380,6 +422,9 @@ CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
     }
     for (hemisphere::SceneFace& f : other) {
       const std::size_t k = variant == 0 ? 1 : s.Next() % f.vertices.size();
+      // A face that is not exactly planar has no surface of its own: the scene triangulates it
+      // from its vertex list (irradiance.h), so rotating the list changes the geometry.
+      if (!ExactlyPlanar(f.vertices)) continue;
       std::rotate(f.vertices.begin(), f.vertices.begin() + static_cast<long>(k), f.vertices.end());
     }
     const char* how = variant == 0 ? "reversed" : "shuffled";
@@ -405,26 +450,6 @@ bool MeasureAgrees(double ours, double ref, double perimeter, std::string* why) 
   if (why) {
     *why = "ours " + Num(ours) + ", reference " + Num(ref) + ", difference " +
            Num(std::fabs(ours - ref)) + " > tolerance " + Num(tol);
-  }
-  return false;
-}
-
-// Exactly planar: every vertex on the plane of some non-collinear vertex triple (robust::Orient
-// decides both; a triple is collinear when it has zero orientation with three points off it in
-// independent directions).
-bool ExactlyPlanar(const std::vector<Vec3>& v) {
-  for (std::size_t t = 1; t + 1 < v.size(); ++t) {
-    bool collinear = true;
-    for (int k = 0; k < 3 && collinear; ++k) {
-      Vec3 q = v[0];
-      q[k] += std::max(1.0, std::fabs(q[k]));
-      collinear = robust::Orient(v[0], v[t], v[t + 1], q) == Sign::Zero;
-    }
-    if (collinear) continue;
-    for (const Vec3& q : v) {
-      if (robust::Orient(v[0], v[t], v[t + 1], q) != Sign::Zero) return false;
-    }
-    return true;
   }
   return false;
 }

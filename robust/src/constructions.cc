@@ -5,6 +5,8 @@
 #include <cmath>
 #include <initializer_list>
 
+#include <gmpxx.h>
+
 #include "double_double.h"
 
 namespace nusselt::robust {
@@ -59,6 +61,54 @@ DDVec Normal(const Vec3& x, const GreatCircle& c) {
 
 inline double Round(const DD& v) { return v.hi + v.lo; }
 
+// The implicit direction in exact rationals (every double is one), scaled by a power of two and
+// rounded per component: the fallback when the double-word cross product of the two normals has
+// cancelled below its error (nearly coincident circles: the fuzz campaign found it rounding to
+// the zero vector).
+Vec3 ExactImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2) {
+  struct QVec {
+    mpq_class x, y, z;
+  };
+  const auto q = [](double v) { return mpq_class(v); };
+  const auto cross = [](const QVec& a, const QVec& b) {
+    return QVec{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+  };
+  const auto normal = [&](const GreatCircle& c) {
+    if (c.is_plane()) return QVec{q(c.n().x), q(c.n().y), q(c.n().z)};
+    const QVec a{q(c.a().x) - q(x.x), q(c.a().y) - q(x.y), q(c.a().z) - q(x.z)};
+    const QVec b{q(c.b().x) - q(x.x), q(c.b().y) - q(x.y), q(c.b().z) - q(x.z)};
+    return cross(a, b);
+  };
+  const QVec d = cross(normal(c1), normal(c2));
+  mpq_class m = abs(d.x);
+  if (abs(d.y) > m) m = abs(d.y);
+  if (abs(d.z) > m) m = abs(d.z);
+  if (m == 0) return Vec3(0.0);
+  // 2^e close to m, so every component divided by it lies within [-2, 2] and rounds to a normal
+  // double or a negligible one.
+  const double md = m.get_d();
+  int e = 0;
+  if (md > 0.0 && std::isfinite(md)) {
+    std::frexp(md, &e);
+  } else {
+    // m outside the double range: its binary size from numerator and denominator.
+    e = static_cast<int>(mpz_sizeinbase(m.get_num_mpz_t(), 2)) -
+        static_cast<int>(mpz_sizeinbase(m.get_den_mpz_t(), 2));
+  }
+  mpq_class scale = 1;
+  if (e > 0) {
+    mpz_class p2;
+    mpz_ui_pow_ui(p2.get_mpz_t(), 2, static_cast<unsigned long>(e));
+    scale = mpq_class(1) / mpq_class(p2);
+  } else if (e < 0) {
+    mpz_class p2;
+    mpz_ui_pow_ui(p2.get_mpz_t(), 2, static_cast<unsigned long>(-e));
+    scale = mpq_class(p2);
+  }
+  return Vec3(mpq_class(d.x * scale).get_d(), mpq_class(d.y * scale).get_d(),
+              mpq_class(d.z * scale).get_d());
+}
+
 }  // namespace
 
 Vec3 CircleNormal(const Vec3& x, const GreatCircle& c) {
@@ -80,9 +130,19 @@ Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& 
       *v = DDVec{parts[0], parts[1], parts[2]};
     }
   }
-  return Vec3(Round(dd::Sub(dd::Mul(a.y, b.z), dd::Mul(a.z, b.y))),
-              Round(dd::Sub(dd::Mul(a.z, b.x), dd::Mul(a.x, b.z))),
-              Round(dd::Sub(dd::Mul(a.x, b.y), dd::Mul(a.y, b.x))));
+  const Vec3 d(Round(dd::Sub(dd::Mul(a.y, b.z), dd::Mul(a.z, b.y))),
+               Round(dd::Sub(dd::Mul(a.z, b.x), dd::Mul(a.x, b.z))),
+               Round(dd::Sub(dd::Mul(a.x, b.y), dd::Mul(a.y, b.x))));
+  // Cancellation check: the double-word products are accurate to about 2^-100 of the largest
+  // monomial; a result below 2^-47 of it (or zero) would keep fewer than 53 bits: recomputed
+  // exactly.
+  const double am = std::fmax(std::fabs(a.x.hi), std::fmax(std::fabs(a.y.hi), std::fabs(a.z.hi)));
+  const double bm = std::fmax(std::fabs(b.x.hi), std::fmax(std::fabs(b.y.hi), std::fabs(b.z.hi)));
+  const double dm = std::fmax(std::fabs(d.x), std::fmax(std::fabs(d.y), std::fabs(d.z)));
+  if (std::isfinite(am) && std::isfinite(bm) && am > 0.0 && bm > 0.0 && !(dm > 0x1p-47 * am * bm)) {
+    return ExactImplicitDirection(x, c1, c2);
+  }
+  return d;
 }
 
 }  // namespace nusselt::robust

@@ -88,5 +88,33 @@ TEST(Constructions, ExtremeScalesKeepTheDirection) {
   std::printf("ImplicitDirection at extreme scales: worst direction error %.3g\n", worst);
 }
 
+// Nearly coincident circles (found by the fuzz campaign: two split edges a few ulps apart, 1e170
+// away): the double-word cross product of the normals cancels to zero; the exact fallback gives
+// the direction.
+TEST(Constructions, NearlyCoincidentCirclesFallBackToExact) {
+  const Vec3 x(0.75, 4.0, 0.625);
+  const GreatCircle c1 =
+      GreatCircle::Edge(Vec3(1.6102239679238576e+170, 0, 6.4408958716954302e+170),
+                        Vec3(0, -4.8306719037715729e+170, 9.6613438075431459e+170));
+  const GreatCircle c3 =
+      GreatCircle::Edge(Vec3(0, -2.4153359518857865e+170, 4.8306719037715729e+170),
+                        Vec3(1.6102239679238578e+170, 0, 6.4408958716954313e+170));
+  const testing::QVec exact = testing::Cross(testing::NormalQ(x, c1), testing::NormalQ(x, c3));
+  const Vec3 d = ImplicitDirection(x, c1, c3);
+  ASSERT_NE(d, Vec3(0.0));
+  EXPECT_LT(DirectionError(d, exact), 1e-15);
+  // And a generic family: c2 is c1 with one endpoint moved by k ulps.
+  Rng rng(5);
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 xx = rng.Point(), a = rng.Point(), b = rng.Point();
+    Vec3 b2 = b;
+    for (int k = 0; k <= i % 4; ++k) b2.y = std::nextafter(b2.y, 2.0);
+    const GreatCircle e1 = GreatCircle::Edge(a, b), e2 = GreatCircle::Edge(a, b2);
+    const testing::QVec q = testing::Cross(testing::NormalQ(xx, e1), testing::NormalQ(xx, e2));
+    if (q.x == 0 && q.y == 0 && q.z == 0) continue;
+    EXPECT_LT(DirectionError(ImplicitDirection(xx, e1, e2), q), 1e-15) << i;
+  }
+}
+
 }  // namespace
 }  // namespace nusselt::robust

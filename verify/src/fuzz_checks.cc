@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -357,6 +358,19 @@ double SplitConditioning(const FuzzCase& c) {
         s[k] = robust::Orient(pl[0], pl[1], pl[2], v[k]);
         pos |= s[k] == Sign::Positive;
         neg |= s[k] == Sign::Negative;
+      }
+      // A vertex off the plane (exactly) but within rounding distance of it: the rounded split
+      // points elsewhere in the scene move geometry by as much as this separation, so which of
+      // the two nearly coincident pieces is in front is not decided by the input any more (two
+      // faces a few ulps apart). Exact coincidences (Orient zero) are handled exactly.
+      const Vec3 nju = nj / inf_norm(nj);
+      const double njl = glm::length(nju);
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        if (s[k] == Sign::Zero) continue;
+        const double d = std::fabs(glm::dot(nju, v[k] - pl[0])) / njl;
+        if (d < 1024 * kEps * std::fmax(inf_norm(v[k]), inf_norm(pl[0]))) {
+          return std::numeric_limits<double>::infinity();
+        }
       }
       if (!pos || !neg) continue;
       // x in the piece's plane: its pieces are edge-on (exact).

@@ -22,10 +22,11 @@
 //                        0 <= covered <= 1, covered = sum of the fragments; for closed cases
 //                        |covered - 1| <= 1e-12. The order comparisons are skipped (and counted)
 //                        where the BSP's rounded split points move geometry by more than 1e-12
-//                        of x's distance from the split face (nearly parallel planes a few ulps
-//                        apart, huge faces close to x): split points are constructions rounded
-//                        once by design (polygon_bsp.h), and there the pieces as built differ
-//                        from the faces by more than the tolerance;
+//                        of x's distance from the split face (huge faces close to x), or where a
+//                        vertex lies off another piece's plane by less than the rounding of
+//                        coordinates (faces a few ulps apart): split points are constructions
+//                        rounded once by design (polygon_bsp.h), and there the pieces as built
+//                        differ from the faces by more than the tolerance;
 //   lone_emitter         single faces as the only polygon of a scene: Irradiance's form factor,
 //                        solid angle and H against Lambert's formula on the exactly
 //                        horizon-clipped polygon in MPFR (fuzz_reference.h);

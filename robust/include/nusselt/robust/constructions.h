@@ -26,7 +26,10 @@ namespace nusselt::robust {
 Vec3 CircleNormal(const Vec3& x, const GreatCircle& c);
 
 // The direction n1 x n2 of the implicit point of two circles, times a positive power of two (not
-// normalised; zero when the circles coincide or one is degenerate).
+// normalised; zero when the circles coincide or one is degenerate). When the double-word result
+// cancels below 2^-47 of its largest monomial (nearly coincident circles), it is recomputed in
+// exact rationals and rounded once per component, so its direction is always accurate to about
+// one ulp per component.
 Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2);
 
 }  // namespace nusselt::robust

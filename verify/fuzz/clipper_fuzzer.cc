@@ -21,9 +21,8 @@
 // ## Preconditions (filtered with the library's own exact functions)
 //
 // A polygon that is spherically convex (every vertex on the closed positive side of every edge
-// circle, in one of its two orders, and smaller than a hemisphere) and structurally valid goes
-// through the convex pipeline:
-// ClipToHemisphere gives its part above the horizon, a region in the hemisphere of n. Any other
+// circle, in one of its two orders, smaller than a hemisphere, no two vertices antipodal) and
+// structurally valid goes through the convex pipeline: ClipToHemisphere gives its part above the horizon, a region in the hemisphere of n. Any other
 // polygon is used as a region when IsValid(x, r, n) holds (every vertex in the closed hemisphere)
 // and, after reversing it if its left side contains the directions below the horizon, Topology
 // finds one piece and no hole; otherwise it is dropped. So every operand is valid and lies in the
@@ -395,6 +394,28 @@ bool Convex(const Context& c, const std::vector<Vec3>& p) {
       positive = positive || s == Sign::Positive;
     }
     if (!positive) return false;
+  }
+  // No two vertices antipodal (x on the segment between them): a planar polygon seen from a
+  // point off its plane never has such a pair, and ClipToHemisphere then makes an edge of exactly
+  // pi when both lie on the horizon (regressions/clipper/clip-antipodal-vertices, reported).
+  // Collinear with x: the normal (p_i - x) x (p_j - x) is zero, i.e. the side of every probe (x
+  // with coordinate k replaced, exact) is zero; opposite: some coordinate of p - x (its sign is
+  // exact) has opposite signs.
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t j = i + 1; j < m; ++j) {
+      bool collinear = true;
+      for (int k = 0; k < 3 && collinear; ++k) {
+        Vec3 probe = c.x;
+        probe[k] = c.x[k] == 0.0 ? 1.0 : 0.0;
+        collinear =
+            nusselt::robust::CircleSide(c.x, GreatCircle::Edge(p[i], p[j]), probe) == Sign::Zero;
+      }
+      if (!collinear) continue;
+      for (int k = 0; k < 3; ++k) {
+        const double a = p[i][k] - c.x[k], b = p[j][k] - c.x[k];
+        if ((a > 0 && b < 0) || (a < 0 && b > 0)) return false;
+      }
+    }
   }
   return h::IsValid(c.x, h::RegionFromPoints(p));
 }

@@ -22,12 +22,13 @@
 //
 // A polygon that is spherically convex (every vertex on the closed positive side of every edge
 // circle, in one of its two orders, smaller than a hemisphere, no two vertices antipodal) and
-// structurally valid goes through the convex pipeline: ClipToHemisphere gives its part above the horizon, a region in the hemisphere of n. Any other
-// polygon is used as a region when IsValid(x, r, n) holds (every vertex in the closed hemisphere)
-// and, after reversing it if its left side contains the directions below the horizon, Topology
-// finds one piece and no hole; otherwise it is dropped. So every operand is valid and lies in the
-// closed hemisphere of n, the precondition of every operation. Non-finite coordinates must make
-// the operations throw nusselt::Error kNonFiniteInput.
+// structurally valid goes through the convex pipeline: ClipToHemisphere gives its part above the
+// horizon, a region in the hemisphere of n. Any other polygon is used as a region when
+// IsValid(x, r, n) holds (every vertex in the closed hemisphere) and, after reversing it if its
+// left side contains the directions below the horizon, Topology finds one piece and no hole;
+// otherwise it is dropped. So every operand is valid and lies in the closed hemisphere of n, the
+// precondition of every operation. Non-finite coordinates must make the operations throw
+// nusselt::Error kNonFiniteInput.
 //
 // ## Checks (a violation aborts)
 //

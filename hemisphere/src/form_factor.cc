@@ -7,9 +7,11 @@
 #include "nusselt/hemisphere/form_factor.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "nusselt/robust/error.h"
 
@@ -173,10 +175,35 @@ void Validate(std::span<const Vec3> d, const Vec3& n) {
 // 5 kappa eps S / (2 pi), the bound being a worst case over all roundings. The solid angle's
 // bound follows the same way: atan2 of a numerator with the fan's error and a denominator >= 1
 // (vertex apex) or >= |s|^2 / 2 (apex N) of relative error ~5 eps.
-PolygonMeasure Evaluate(std::span<const Vec3> d, const Vec3& n_in, bool want_ff, bool want_sa) {
-  Validate(d, n_in);
-  const std::size_t m = d.size();
+PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_ff, bool want_sa) {
+  Validate(d_in, n_in);
+  const std::size_t m = d_in.size();
   if (m < 3) return {};
+  // Directions whose magnitudes span more than 2^400: after the common scaling below the short
+  // ones would lose their low bits (and their squares underflow), so each is first scaled by its
+  // own power of two (only directions matter). Within that span nothing changes, and the
+  // differences of nearby directions stay the inputs' (the fuzz campaign found 15 % errors for
+  // a face reaching 1e172 away from a point at distance 2.6).
+  std::vector<Vec3> rescaled;
+  std::span<const Vec3> d = d_in;
+  {
+    int lo = INT_MAX, hi = INT_MIN;
+    for (const Vec3& v : d_in) {
+      int e = 0;
+      std::frexp(MaxAbs(v), &e);
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+    if (hi - lo > 400) {
+      rescaled.reserve(m);
+      for (const Vec3& v : d_in) {
+        int e = 0;
+        std::frexp(MaxAbs(v), &e);
+        rescaled.push_back(Ldexp(v, -e));
+      }
+      d = rescaled;
+    }
+  }
   const Vec3 n = n_in / Length(n_in);
 
   // One common power of two for all directions (an exact scaling: differences and sums of the

@@ -77,8 +77,8 @@ if(NUSSELT_BUILD_TESTS)
   add_test(NAME verify_clip_cli_bad_class
            COMMAND sh -c "\"$1\" clip --pairs 1 --class nope; test $? -eq 2" sh
                    $<TARGET_FILE:nusselt-verify>)
-  # The fuzz campaign, short, on the classes that pass (near has open disagreements, see
-  # verify/regressions/open/README.md), and the reproducers of fixed bugs replayed.
+  # The fuzz campaign, short, on the classes without open disagreements (near has some, see
+  # verify/regressions/open/), and the reproducers of fixed bugs replayed.
   add_test(NAME verify_fuzz_cli
            COMMAND nusselt-verify fuzz --seconds 15 --seed 1 --threads 2 --no-progress
                    --class coplanar --class touching --class interpenetrating --class scene
@@ -89,11 +89,15 @@ if(NUSSELT_BUILD_TESTS)
     get_filename_component(name ${f} NAME_WE)
     add_test(NAME verify_replay_${name} COMMAND nusselt-verify replay ${f})
   endforeach()
-  # An open disagreement replays as one (exit status 1): the reproducers stay meaningful.
-  add_test(NAME verify_replay_open_reproduces
-           COMMAND sh -c "\"$1\" replay \"$2\" >/dev/null; test $? -eq 1" sh
-                   $<TARGET_FILE:nusselt-verify>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/regressions/open/near-huge-close-covered-above-one.json)
+  # An open disagreement replays as one (exit status 1), so the reproducers stay meaningful; a
+  # fix makes its test fail until the file moves up to regressions/.
+  file(GLOB nusselt_open ${CMAKE_CURRENT_SOURCE_DIR}/regressions/open/*.json)
+  foreach(f ${nusselt_open})
+    get_filename_component(name ${f} NAME_WE)
+    add_test(NAME verify_replay_open_${name}
+             COMMAND sh -c "\"$1\" replay \"$2\" >/dev/null; test $? -eq 1" sh
+                     $<TARGET_FILE:nusselt-verify> ${f})
+  endforeach()
   # A malformed reproducer is an I/O error naming the file (exit status 3).
   add_test(NAME verify_replay_bad_file
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test/replay_bad_file.sh $<TARGET_FILE:nusselt-verify>

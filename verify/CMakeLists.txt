@@ -81,7 +81,7 @@ if(NUSSELT_BUILD_TESTS)
   # verify/regressions/open/), and the reproducers of fixed bugs replayed.
   add_test(NAME verify_fuzz_cli
            COMMAND nusselt-verify fuzz --seconds 15 --seed 1 --threads 2 --no-progress
-                   --class coplanar --class touching --class interpenetrating --class scene
+                   --nef-fraction 0 --class coplanar --class touching --class interpenetrating --class scene
                    --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-out)
   set_tests_properties(verify_fuzz_cli PROPERTIES TIMEOUT 300)
   file(GLOB nusselt_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*.json)

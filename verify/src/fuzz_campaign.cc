@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "fuzz_generate.h"
+#include "fuzz_reference.h"
 
 namespace nusselt::verify {
 namespace {
@@ -247,6 +248,7 @@ FuzzResult RunFuzzCampaign(const FuzzOptions& options) {
       if (bad) found.fetch_add(1);
       o.seconds += SecondsSince(c0);
     }
+    ReleaseReferenceCaches();
   };
 
   std::vector<std::thread> pool;

@@ -723,4 +723,6 @@ SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, 
   return out;
 }
 
+void ReleaseReferenceCaches() { mpfr_free_cache(); }
+
 }  // namespace nusselt::verify

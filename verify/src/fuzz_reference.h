@@ -165,4 +165,8 @@ struct SplitCheck {
 SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
                                  const Vec3& p2, const hemisphere::PlaneSplit& ours);
 
+// Frees MPFR's caches of the calling thread (constants such as pi, used by the references above).
+// Worker threads call it before they end, or LeakSanitizer reports the caches.
+void ReleaseReferenceCaches();
+
 }  // namespace nusselt::verify

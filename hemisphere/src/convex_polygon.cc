@@ -26,8 +26,7 @@ namespace {
 // split piece with three nearly collinear vertices: the fuzz campaign found a fragment vertex
 // below the horizon and 7e-6 of a closed room counted twice). Returns false when the circles
 // share no endpoint or the sign is zero.
-bool SharedEndpointDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
-                             Vec3* d) {
+bool SharedEndpointDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2, Vec3* d) {
   if (c1.is_plane() || c2.is_plane()) return false;
   const Vec3* q = nullptr;
   int s1 = 1, s2 = 1;

@@ -21,49 +21,15 @@
 #include <limits>
 #include <utility>
 
+#include "rng.h"
+
 namespace nusselt::verify {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Random stream.
 
-constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
-
-constexpr std::uint64_t Mix(std::uint64_t z) {
-  z += kGolden;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-class Rng {
- public:
-  Rng(std::uint64_t seed, std::uint64_t index, std::uint64_t stream)
-      : state_(Mix(Mix(seed ^ Mix(stream)) ^ Mix(index ^ 0x5851f42d4c957f2dULL))) {}
-
-  // splitmix64.
-  std::uint64_t Next() {
-    state_ += kGolden;
-    std::uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  // Uniform in [0, 1) on the grid 2^-53 (exact).
-  double Unit() { return static_cast<double>(Next() >> 11) * 0x1p-53; }
-  // Uniform in [-1, 1) on the grid 2^-52 (exact).
-  double Sym() { return 2.0 * Unit() - 1.0; }
-  // Uniform in [lo, hi] (the modulo bias is irrelevant here and the result is portable).
-  int Int(int lo, int hi) {
-    const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    return lo + static_cast<int>(Next() % span);
-  }
-  // True with probability num / den.
-  bool Chance(int num, int den) { return Int(0, den - 1) < num; }
-
- private:
-  std::uint64_t state_;
-};
+using Rng = SplitMixStream;  // rng.h
 
 // ---------------------------------------------------------------------------------------------
 // Vector helpers (written out so that no library decides the operation order).

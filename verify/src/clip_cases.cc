@@ -16,42 +16,16 @@
 #include <numbers>
 #include <utility>
 
+#include "rng.h"
+
 namespace nusselt::verify {
 namespace {
 
-constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
-
-constexpr std::uint64_t Mix(std::uint64_t z) {
-  z += kGolden;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-class Rng {
+// The stream of rng.h, with this file's own stream tag (so pairs never reuse cases.cc's draws).
+class Rng : public SplitMixStream {
  public:
   Rng(std::uint64_t seed, std::uint64_t index, std::uint64_t stream)
-      : state_(Mix(Mix(seed ^ Mix(stream + 0x636c6970ULL)) ^ Mix(index ^ 0x5851f42d4c957f2dULL))) {}
-  std::uint64_t Next() {
-    state_ += kGolden;
-    std::uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double Unit() { return static_cast<double>(Next() >> 11) * 0x1p-53; }
-  double Range(double lo, double hi) {
-    const double u = Unit();
-    return lo + u * (hi - lo);
-  }
-  int Int(int lo, int hi) {
-    const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    return lo + static_cast<int>(Next() % span);
-  }
-  bool Chance(int num, int den) { return Int(0, den - 1) < num; }
-
- private:
-  std::uint64_t state_;
+      : SplitMixStream(seed, index, stream + 0x636c6970ULL) {}
 };
 
 struct Frame {

@@ -33,6 +33,8 @@ class SplitMixStream {
   }
   // Uniform in [0, 1), a multiple of 2^-53.
   double Unit() { return static_cast<double>(Next() >> 11) * 0x1p-53; }
+  // Uniform in [-1, 1) on the grid 2^-52 (exact).
+  double Sym() { return 2.0 * Unit() - 1.0; }
   double Range(double lo, double hi) {
     const double u = Unit();
     return lo + u * (hi - lo);

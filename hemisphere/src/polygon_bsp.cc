@@ -52,6 +52,15 @@ std::vector<std::vector<Vec3>> CutPieces(const std::vector<Vec3>& v) {
   }
 }
 
+// Exact: the plane through b lies in the plane through a (all three of b's points on it).
+bool SamePlane(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+  if (a == b) return true;
+  for (const Vec3& q : b) {
+    if (robust::Orient(a[0], a[1], a[2], q) != Sign::Zero) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 PlaneSplit SplitByPlane(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
@@ -152,7 +161,7 @@ int PolygonBsp::Build(std::vector<int> ids) {
       const std::array<Vec3, 3>& sp = pieces_[ids[c]].plane;
       long splits = 0, balance = 0;
       for (std::size_t k = 0; k < ids.size(); ++k) {
-        if (k == c || pieces_[ids[k]].plane == sp) continue;
+        if (k == c || SamePlane(sp, pieces_[ids[k]].plane)) continue;
         bool pos = false, neg = false;
         for (const Vec3& q : pieces_[ids[k]].vertices) {
           const Sign o = robust::Orient(sp[0], sp[1], sp[2], q);
@@ -181,7 +190,13 @@ int PolygonBsp::Build(std::vector<int> ids) {
   std::vector<int> front, back;
   for (std::size_t k = 1; k < ids.size(); ++k) {
     const int id = ids[k];
-    if (pieces_[id].plane == splitter.plane) {  // the same face: in the plane
+    // In the plane: a piece of the same face, or of a face whose exact plane is the same. Decided
+    // on the face planes, not on the piece's vertices: a piece cut by another plane earlier has
+    // rounded crossing points a few ulps off its plane, which classified it as in front of or
+    // behind a coplanar splitter, so that which of two overlapping coplanar faces showed
+    // depended on the input order instead of on the rank (found by the fuzz campaign: 7e-4 of
+    // the hemisphere moving between two coplanar triangles).
+    if (SamePlane(splitter.plane, pieces_[id].plane)) {
       node.coplanar.push_back(id);
       continue;
     }

@@ -98,6 +98,7 @@ FuzzCase FuzzCaseFromJson(const nlohmann::json& j) {
   }
   c.x = VecFromJson(j["x"], "x");
   c.n = VecFromJson(j["n"], "n");
+  if (c.n == Vec3(0.0)) throw std::runtime_error("\"n\": the normal is zero");
   const nlohmann::json& faces = j["faces"];
   if (!faces.is_array()) throw std::runtime_error("\"faces\" must be an array");
   for (std::size_t i = 0; i < faces.size(); ++i) {

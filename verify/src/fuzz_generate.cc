@@ -132,7 +132,8 @@ Vec3 ViewpointNear(Rng& r, const Frame& f, bool in_plane) {
 // A normal: along the hint (either way), nearly along it, perpendicular-ish (small integers) or
 // random doubles.
 Vec3 RandomNormal(Rng& r, const Vec3& hint) {
-  switch (r.Int(0, 4)) {
+  // A zero hint (x on the vertex it was derived from) falls through to a random normal.
+  switch (hint == Vec3(0.0) ? 4 : r.Int(0, 4)) {
     case 0:
       return r.Chance(1, 2) ? hint : -hint;
     case 1:

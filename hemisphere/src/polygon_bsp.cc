@@ -114,7 +114,97 @@ PolygonBsp::PolygonBsp(std::vector<ScenePolygon> polygons) {
     pieces_.push_back(std::move(p));
   }
   root_ = Build(std::move(ids));
+  Conform();
   Decompose();
+}
+
+namespace {
+
+double InfNorm(const Vec3& v) {
+  return std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
+}
+
+// Whether w lies strictly inside segment ab up to the rounding of split points, and where
+// (t in (0, 1) along it). A construction-side test (it chooses which rounded points a piece's
+// boundary passes through), not a decision about the input: split points lie within a few ulps
+// of the line they were cut from, and kSlack leaves a wide margin. The points are scaled by a
+// power of two first so that no product overflows or underflows at any scale.
+bool OnSegment(const Vec3& a, const Vec3& b, const Vec3& w, double* t) {
+  constexpr double kSlack = 128.0 * 0x1p-53;
+  if (w == a || w == b) return false;
+  const double scale = std::fmax(InfNorm(a), std::fmax(InfNorm(b), InfNorm(w)));
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  int k = 0;
+  std::frexp(scale, &k);
+  const Vec3 sa(std::ldexp(a.x, -k), std::ldexp(a.y, -k), std::ldexp(a.z, -k));
+  const Vec3 sb(std::ldexp(b.x, -k), std::ldexp(b.y, -k), std::ldexp(b.z, -k));
+  const Vec3 sw(std::ldexp(w.x, -k), std::ldexp(w.y, -k), std::ldexp(w.z, -k));
+  const Vec3 e = sb - sa, f = sw - sa;
+  const double ee = e.x * e.x + e.y * e.y + e.z * e.z;
+  if (!(ee > 0.0)) return false;
+  const double u = (f.x * e.x + f.y * e.y + f.z * e.z) / ee;
+  if (!(u > 0.0 && u < 1.0)) return false;
+  const Vec3 d = f - u * e;
+  if (!(d.x * d.x + d.y * d.y + d.z * d.z <= kSlack * kSlack)) return false;
+  *t = u;
+  return true;
+}
+
+}  // namespace
+
+void PolygonBsp::Conform() {
+  // The pieces the nodes hold, grouped by face (ScenePolygon::id is the same for all pieces of a
+  // face). Inside a face, pieces only meet along cut lines and the face's own edges, so a vertex
+  // of one piece close to another piece's edge is where that edge should bend too.
+  std::vector<std::vector<int>> by_face;
+  for (const Node& node : nodes_) {
+    for (int id : node.coplanar) {
+      const int face = pieces_[id].id;
+      if (face < 0) continue;
+      if (static_cast<std::size_t>(face) >= by_face.size()) by_face.resize(face + 1);
+      by_face[face].push_back(id);
+    }
+  }
+  std::vector<Vec3> points;
+  std::vector<std::pair<double, Vec3>> on;
+  for (const std::vector<int>& ids : by_face) {
+    if (ids.size() < 2) continue;
+    points.clear();
+    for (int id : ids) {
+      points.insert(points.end(), pieces_[id].vertices.begin(), pieces_[id].vertices.end());
+    }
+    const auto less = [](const Vec3& p, const Vec3& q) {
+      return p.x != q.x ? p.x < q.x : (p.y != q.y ? p.y < q.y : p.z < q.z);
+    };
+    std::sort(points.begin(), points.end(), less);
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    for (int id : ids) {
+      const std::vector<Vec3>& v = pieces_[id].vertices;
+      std::vector<Vec3> out;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const Vec3& a = v[i];
+        const Vec3& b = v[(i + 1) % v.size()];
+        out.push_back(a);
+        // Measured along the edge from its lexicographically smaller end, so that the two pieces
+        // on either side of a cut (which run along it in opposite directions) compute the same
+        // parameters and order the points alike, ties included.
+        const bool forward = less(a, b);
+        const Vec3& lo = forward ? a : b;
+        const Vec3& hi = forward ? b : a;
+        on.clear();
+        for (const Vec3& w : points) {
+          double t = 0.0;
+          if (OnSegment(lo, hi, w, &t)) on.emplace_back(t, w);
+        }
+        std::sort(on.begin(), on.end(), [&](const auto& p, const auto& q) {
+          return p.first != q.first ? p.first < q.first : less(p.second, q.second);
+        });
+        if (!forward) std::reverse(on.begin(), on.end());
+        for (const auto& [t, w] : on) out.push_back(w);
+      }
+      if (out.size() != v.size()) pieces_[id].vertices = std::move(out);
+    }
+  }
 }
 
 void PolygonBsp::Decompose() {

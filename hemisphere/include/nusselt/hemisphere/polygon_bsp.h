@@ -5,9 +5,16 @@
 // Splitting creates new vertices by a rounded construction (once, at build time); the pieces are
 // then treated as input polygons. All classifications (which side of a base plane a vertex or
 // the viewpoint lies on) are exact Orient signs. Rounding the split vertices can leave a piece a
-// few ulps off its base plane; the order it implies is then exact for the pieces as built. After
-// the build every piece that is not exactly planar and convex is replaced by its exact convex
-// planar parts (face_decomposition.h), which FrontToBack visits in its place.
+// few ulps off its base plane; the order it implies is then exact for the pieces as built.
+//
+// After the build the pieces of each face are made conforming: a split vertex that lies on an
+// edge of another piece of the same face (up to the rounding of split points) is inserted into
+// that edge too, so that the pieces of a face share their boundaries vertex for vertex and tile
+// it without gaps or overlaps (two pieces cut from the two sides of an earlier cut line met it
+// at different rounded points, and the sliver between them, seen from a point 1e-6 from the
+// face, left 3.5e-12 of a closed room uncovered). Then every piece that is not exactly planar and
+// convex is replaced by its exact convex planar parts (face_decomposition.h), which FrontToBack
+// visits in its place.
 #pragma once
 
 #include <array>
@@ -85,6 +92,7 @@ class PolygonBsp {
     int front = -1, back = -1;  // subtrees: positive / negative side of Orient(p0, p1, p2, .)
   };
   int Build(std::vector<int> ids);
+  void Conform();
   void Decompose();
   bool Visit(int node, const Vec3& x, const std::function<bool(const ScenePolygon&)>& visit) const;
 

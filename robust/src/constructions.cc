@@ -42,8 +42,15 @@ void ScaleDown(DD* v, int n, int e) {
 // so products of two (and, in ImplicitDirection, of four) stay far from overflow and underflow.
 constexpr int kRange = 120;
 
-DDVec Normal(const Vec3& x, const GreatCircle& c) {
+// The circle's normal in double-word arithmetic. *accurate is false when it cancelled so far
+// that its rounding to doubles would not be accurate to about one ulp: the products are accurate
+// to about 2^-103 of the largest one, so a normal below 2^-48 of it (a circle through two points
+// whose directions from x differ by less than about 2^-48, found by the fuzz campaign: two
+// split points an ulp apart, whose normal cancelled to exactly zero) is recomputed exactly.
+DDVec Normal(const Vec3& x, const GreatCircle& c, bool* accurate = nullptr, int* scaled = nullptr) {
   namespace dd = internal::dd;
+  if (accurate) *accurate = true;
+  if (scaled) *scaled = 0;
   if (c.is_plane()) {
     DD n[3] = {dd::FromDouble(c.n().x), dd::FromDouble(c.n().y), dd::FromDouble(c.n().z)};
     const int e = MaxExponent(n, 3);
@@ -53,13 +60,48 @@ DDVec Normal(const Vec3& x, const GreatCircle& c) {
   DD d[6] = {dd::Diff(c.a().x, x.x), dd::Diff(c.a().y, x.y), dd::Diff(c.a().z, x.z),
              dd::Diff(c.b().x, x.x), dd::Diff(c.b().y, x.y), dd::Diff(c.b().z, x.z)};
   const int e = MaxExponent(d, 6);
-  if (e != INT_MIN && (e > kRange || e < -kRange)) ScaleDown(d, 6, e);
+  if (e != INT_MIN && (e > kRange || e < -kRange)) {
+    ScaleDown(d, 6, e);
+    if (scaled) *scaled = e;
+  }
   const DD &ex = d[0], &ey = d[1], &ez = d[2], &fx = d[3], &fy = d[4], &fz = d[5];
-  return {dd::Sub(dd::Mul(ey, fz), dd::Mul(ez, fy)), dd::Sub(dd::Mul(ez, fx), dd::Mul(ex, fz)),
-          dd::Sub(dd::Mul(ex, fy), dd::Mul(ey, fx))};
+  const DDVec n{dd::Sub(dd::Mul(ey, fz), dd::Mul(ez, fy)),
+                dd::Sub(dd::Mul(ez, fx), dd::Mul(ex, fz)),
+                dd::Sub(dd::Mul(ex, fy), dd::Mul(ey, fx))};
+  if (accurate) {
+    const auto max3 = [](double u, double v, double w) {
+      return std::fmax(std::fabs(u), std::fmax(std::fabs(v), std::fabs(w)));
+    };
+    const double em = max3(ex.hi, ey.hi, ez.hi), fm = max3(fx.hi, fy.hi, fz.hi);
+    const double nm = max3(n.x.hi, n.y.hi, n.z.hi);
+    *accurate = !(em > 0.0 && fm > 0.0) || nm > 0x1p-48 * em * fm;
+  }
+  return n;
 }
 
 inline double Round(const DD& v) { return v.hi + v.lo; }
+
+// An exact rational vector scaled by the power of two nearest its largest component and rounded
+// per component (zero stays zero).
+Vec3 RoundScaled(const mpq_class& dx, const mpq_class& dy, const mpq_class& dz) {
+  mpq_class m = abs(dx);
+  if (abs(dy) > m) m = abs(dy);
+  if (abs(dz) > m) m = abs(dz);
+  if (m == 0) return Vec3(0.0);
+  const double md = m.get_d();
+  int e = 0;
+  if (md > 0.0 && std::isfinite(md)) {
+    std::frexp(md, &e);
+  } else {
+    e = static_cast<int>(mpz_sizeinbase(m.get_num_mpz_t(), 2)) -
+        static_cast<int>(mpz_sizeinbase(m.get_den_mpz_t(), 2));
+  }
+  mpz_class p2;
+  mpz_ui_pow_ui(p2.get_mpz_t(), 2, static_cast<unsigned long>(e < 0 ? -e : e));
+  const mpq_class scale = e > 0 ? mpq_class(1) / mpq_class(p2) : mpq_class(p2);
+  return Vec3(mpq_class(dx * scale).get_d(), mpq_class(dy * scale).get_d(),
+              mpq_class(dz * scale).get_d());
+}
 
 // The implicit direction in exact rationals (every double is one), scaled by a power of two and
 // rounded per component: the fallback when the double-word cross product of the two normals has
@@ -80,45 +122,35 @@ Vec3 ExactImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCir
     return cross(a, b);
   };
   const QVec d = cross(normal(c1), normal(c2));
-  mpq_class m = abs(d.x);
-  if (abs(d.y) > m) m = abs(d.y);
-  if (abs(d.z) > m) m = abs(d.z);
-  if (m == 0) return Vec3(0.0);
-  // 2^e close to m, so every component divided by it lies within [-2, 2] and rounds to a normal
-  // double or a negligible one.
-  const double md = m.get_d();
-  int e = 0;
-  if (md > 0.0 && std::isfinite(md)) {
-    std::frexp(md, &e);
-  } else {
-    // m outside the double range: its binary size from numerator and denominator.
-    e = static_cast<int>(mpz_sizeinbase(m.get_num_mpz_t(), 2)) -
-        static_cast<int>(mpz_sizeinbase(m.get_den_mpz_t(), 2));
-  }
-  mpq_class scale = 1;
-  if (e > 0) {
-    mpz_class p2;
-    mpz_ui_pow_ui(p2.get_mpz_t(), 2, static_cast<unsigned long>(e));
-    scale = mpq_class(1) / mpq_class(p2);
-  } else if (e < 0) {
-    mpz_class p2;
-    mpz_ui_pow_ui(p2.get_mpz_t(), 2, static_cast<unsigned long>(-e));
-    scale = mpq_class(p2);
-  }
-  return Vec3(mpq_class(d.x * scale).get_d(), mpq_class(d.y * scale).get_d(),
-              mpq_class(d.z * scale).get_d());
+  return RoundScaled(d.x, d.y, d.z);
 }
 
 }  // namespace
 
 Vec3 CircleNormal(const Vec3& x, const GreatCircle& c) {
-  const DDVec n = Normal(x, c);
-  return Vec3(Round(n.x), Round(n.y), Round(n.z));
+  bool accurate = true;
+  int scaled = 0;
+  const DDVec n = Normal(x, c, &accurate, &scaled);
+  if (accurate) return Vec3(Round(n.x), Round(n.y), Round(n.z));
+  // Cancelled (see Normal): the same vector (the inputs' differences times the same 2^-scaled)
+  // in exact rationals, rounded once per component.
+  const auto q = [&](double v, double o) {
+    mpq_class r = mpq_class(v) - mpq_class(o);
+    if (scaled > 0) r /= mpq_class(mpz_class(1) << static_cast<mp_bitcnt_t>(scaled));
+    if (scaled < 0) r *= mpq_class(mpz_class(1) << static_cast<mp_bitcnt_t>(-scaled));
+    return r;
+  };
+  const mpq_class ax = q(c.a().x, x.x), ay = q(c.a().y, x.y), az = q(c.a().z, x.z);
+  const mpq_class bx = q(c.b().x, x.x), by = q(c.b().y, x.y), bz = q(c.b().z, x.z);
+  return Vec3(mpq_class(ay * bz - az * by).get_d(), mpq_class(az * bx - ax * bz).get_d(),
+              mpq_class(ax * by - ay * bx).get_d());
 }
 
 Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2) {
   namespace dd = internal::dd;
-  DDVec a = Normal(x, c1), b = Normal(x, c2);
+  bool accurate1 = true, accurate2 = true;
+  DDVec a = Normal(x, c1, &accurate1), b = Normal(x, c2, &accurate2);
+  if (!accurate1 || !accurate2) return ExactImplicitDirection(x, c1, c2);
   // A normal can be far smaller than its (scaled) inputs: an edge from a point 1e178 away to one
   // at distance 1 (the fuzz campaign: the cross product of two such normals underflowed to a
   // zero direction). Each normal far outside [2^-240, 2^240] is scaled by its own power of two.

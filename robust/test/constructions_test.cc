@@ -116,5 +116,39 @@ TEST(Constructions, NearlyCoincidentCirclesFallBackToExact) {
   }
 }
 
+// A circle through two points whose directions from x differ by an ulp or two: its normal is
+// about 2^-106 of the products it is made of, below double-word accuracy, and came out exactly
+// zero (the fuzz campaign: two split points an ulp apart made a fragment vertex with a zero
+// direction). CircleNormal and ImplicitDirection then recompute exactly.
+TEST(Constructions, CircleThroughPointsAnUlpApart) {
+  const Vec3 x(0x1.0c6f7a0b5ed8bp-20, 0x1.ep+1, 0x1.fffffffffffffp+1);
+  const GreatCircle tiny =
+      GreatCircle::Edge(Vec3(2.875, 0x1.5800000000002p+2, 0x1.5c47711dc4765p-52),
+                        Vec3(2.875, 0x1.5800000000002p+2, 0x1.5c47711dc4764p-52));
+  const GreatCircle other = GreatCircle::Edge(Vec3(0x1.6fffffffffffep+1, 2.6875, 0),
+                                              Vec3(2.875, 0x1.5800000000003p+2, 0));
+  EXPECT_LT(RelativeError(CircleNormal(x, tiny), testing::NormalQ(x, tiny)), 1.2e-16);
+  const testing::QVec exact = testing::Cross(testing::NormalQ(x, other), testing::NormalQ(x, tiny));
+  const Vec3 d = ImplicitDirection(x, other, tiny);
+  ASSERT_NE(d, Vec3(0.0));
+  EXPECT_LT(DirectionError(d, exact), 1e-15);
+  // A family: b is a moved by k ulps in one coordinate, for points at several scales.
+  Rng rng(11);
+  for (int i = 0; i < 2000; ++i) {
+    const double s = std::ldexp(1.0, (i % 9 - 4) * 30);
+    const Vec3 xx = s * rng.Point(), a = s * rng.Point();
+    Vec3 b = a;
+    double& c = i % 3 == 0 ? b.x : (i % 3 == 1 ? b.y : b.z);
+    for (int k = 0; k <= i % 3; ++k) c = std::nextafter(c, INFINITY);
+    const GreatCircle e = GreatCircle::Edge(a, b);
+    const testing::QVec qn = testing::NormalQ(xx, e);
+    ASSERT_LT(DirectionError(CircleNormal(xx, e), qn), 1e-15) << i;  // times 2^k out of range
+    const GreatCircle f = GreatCircle::Edge(s * rng.Point(), s * rng.Point());
+    const testing::QVec q = testing::Cross(testing::NormalQ(xx, f), qn);
+    if (q.x == 0 && q.y == 0 && q.z == 0) continue;
+    ASSERT_LT(DirectionError(ImplicitDirection(xx, f, e), q), 1e-15) << i;
+  }
+}
+
 }  // namespace
 }  // namespace nusselt::robust

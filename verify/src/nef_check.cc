@@ -13,8 +13,11 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <numbers>
 #include <span>
 #include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "nusselt/hemisphere/form_factor.h"
 
@@ -146,10 +149,42 @@ RegionSummary Summarize(const NefRegion& r, const Vec3& n) {
       d.clear();
       if (c.is_shalfedge()) {
         // The face lies to the left of its cycles (counter-clockwise from outside, as ours).
+        // An edge runs from its source to its target counter-clockwise about its circle's
+        // normal, and can be half a great circle or longer (a wall seen from 1e-6 spans nearly
+        // pi; the minor arc between its end points then turned the cycle's area by 2 pi): edges
+        // of pi / 2 or more get points along their own arc, so that every step is a minor arc.
         Nef::SHalfedge_const_handle e(c), e0(c);
         do {
-          const Nef::Sphere_point& q = e->source()->point();
-          d.push_back(ToDirection(q.hx(), q.hy(), q.hz(), q.hw()));
+          const Nef::Sphere_point& ps = e->source()->point();
+          const Nef::Sphere_point& pt = e->snext()->source()->point();
+          const Nef::Sphere_circle& k = e->circle();
+          const Vec3 p = glm::normalize(ToDirection(ps.hx(), ps.hy(), ps.hz(), ps.hw()));
+          const Vec3 q = glm::normalize(ToDirection(pt.hx(), pt.hy(), pt.hz(), pt.hw()));
+          const Vec3 nc = glm::normalize(ToDirection(k.a(), k.b(), k.c(), RT(1)));
+          d.push_back(p);
+          // The turn from p to q about the circle: its sign (which way round) exactly, from the
+          // homogeneous coordinates; its size in double.
+          const RT det = k.a() * (ps.hy() * pt.hz() - ps.hz() * pt.hy()) +
+                         k.b() * (ps.hz() * pt.hx() - ps.hx() * pt.hz()) +
+                         k.c() * (ps.hx() * pt.hy() - ps.hy() * pt.hx());
+          const RT dot = ps.hx() * pt.hx() + ps.hy() * pt.hy() + ps.hz() * pt.hz();
+          const int w = CGAL::sign(ps.hw()) * CGAL::sign(pt.hw());
+          const int turn = CGAL::sign(det) * w, along = CGAL::sign(dot) * w;
+          const double size = std::atan2(glm::length(glm::cross(p, q)), glm::dot(p, q));
+          double angle = 0.0;
+          if (turn > 0) {
+            angle = size;
+          } else if (turn < 0) {
+            angle = 2.0 * std::numbers::pi - size;
+          } else {
+            angle = along < 0 ? std::numbers::pi : (e->snext() == e ? 2.0 * std::numbers::pi : 0.0);
+          }
+          const Vec3 side = glm::cross(nc, p);
+          const int steps = static_cast<int>(std::ceil(angle / (0.5 * std::numbers::pi)));
+          for (int i = 1; i < steps; ++i) {
+            const double a = angle * i / steps;
+            d.push_back(std::cos(a) * p + std::sin(a) * side);
+          }
           e = e->snext();
         } while (e != e0);
       } else if (c.is_shalfloop()) {

@@ -922,14 +922,17 @@ Location Locate(const Vec3& x, const Region& r, const SphericalVertex& q) {
 
 double SolidAngle(const Vec3& x, const Region& r, const Vec3& n) {
   double sum = 0.0;
-  for (const Loop& l : r.loops) sum += SolidAngle(std::span<const Vec3>(l.Directions(x)), n);
+  for (const Loop& l : r.loops) {
+    sum += SolidAngle(std::span<const Vec3>(MeasureDirections(x, l.vertices, l.edges)), n);
+  }
   return sum;
 }
 
 PolygonMeasure Measure(const Vec3& x, const Region& r, const Vec3& n) {
   PolygonMeasure sum;
   for (const Loop& l : r.loops) {
-    const PolygonMeasure m = Measure(std::span<const Vec3>(l.Directions(x)), n);
+    const PolygonMeasure m =
+        Measure(std::span<const Vec3>(MeasureDirections(x, l.vertices, l.edges)), n);
     sum.form_factor += m.form_factor;
     sum.solid_angle += m.solid_angle;
   }

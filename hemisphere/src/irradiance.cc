@@ -112,7 +112,7 @@ PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n
     const std::size_t k = static_cast<std::size_t>(piece.id);
     const Vec3& b = scene.radiosity(k);
     for (const VisibleFragment& f : visible) {
-      const std::vector<Vec3> d = f.polygon.Directions(x);
+      const std::vector<Vec3> d = MeasureDirections(x, f.polygon.vertices, f.polygon.edges);
       const PolygonMeasure m = Measure(d, n);
       covered.Add(m.form_factor);
       if (pr.front_facing) {

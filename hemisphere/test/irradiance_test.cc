@@ -78,6 +78,29 @@ TEST(Irradiance, TinyFarRectangle) {
   EXPECT_GT(f, 0.0);
 }
 
+// A square of half-size 1e150 passing 1e-150 below x is, seen from x, the lower hemisphere (to
+// 1e-300); clipped to the hemisphere of a normal tilted by alpha from +z it is a lune of angle
+// alpha: solid angle 2 alpha, form factor (1 - cos alpha) / 2. Its horizon edge joins two
+// vertices antipodal to within 1e-300, from whose directions alone the edge's circle is lost
+// (convex_polygon.h MeasureDirections): the fuzz campaign measured 3.87 sr for 3.75 on such a
+// case.
+TEST(Irradiance, HugePolygonGrazingXIsALune) {
+  const double big = 1e150;
+  const SceneFace square{{Vec3(-big, -0.75 * big, 0), Vec3(0.75 * big, -big, 0),
+                          Vec3(big, 0.75 * big, 0), Vec3(-0.75 * big, big, 0)},
+                         0,
+                         Vec3(1.0)};
+  const ExactScene scene({square});
+  const Vec3 x(0.25, -0.5, 1e-150);
+  for (const Vec3& n : {Vec3(3, 1, 2), Vec3(-0.2, 0.1, 1), Vec3(1, -1, 0.01)}) {
+    const double cos_alpha = n.z / std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    const PointIrradiance p = Irradiance(scene, x, n, {.want_fragments = true});
+    ASSERT_EQ(p.fragments.size(), 1u);
+    ExpectRel(p.fragments[0].solid_angle, 2.0 * std::acos(cos_alpha), "lune area");
+    ExpectRel(p.H.x, 0.5 * (1.0 - cos_alpha), "lune form factor");
+  }
+}
+
 TEST(Irradiance, BackFacesOccludeButEmitNothing) {
   // An emitter behind a back-facing occluder half covering it.
   std::vector<SceneFace> faces{CeilingRect(0, 1, 0, 1, 2, 0, Vec3(1.0))};

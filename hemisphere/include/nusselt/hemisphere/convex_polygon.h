@@ -70,6 +70,18 @@ struct ConvexPolygon {
   std::vector<Vec3> Directions(const Vec3& x) const;
 };
 
+// The directions to measure a polygon with (form_factor.h): the vertex directions from x, and on
+// every edge longer than 2 pi / 3 one more direction, the midpoint of the arc placed on the edge's
+// own circle. Measure and SolidAngle rebuild each edge's great circle from its two end directions,
+// which loses the circle as they approach antipodal (relative error about eps / sin of the edge's
+// length): a triangle 1 ulp from x, clipped to the hemisphere, has a horizon edge of nearly pi
+// and measured 3.87 sr instead of 3.75 (found by the fuzz campaign). The midpoint comes from the
+// circle's accurately rounded normal instead, so both halves are well-conditioned. `edges[i]`
+// runs from vertices[i] to vertices[i + 1] with the interior on its positive side (as in
+// ConvexPolygon and boolean.h's Loop).
+std::vector<Vec3> MeasureDirections(const Vec3& x, const std::vector<SphericalVertex>& vertices,
+                                    const std::vector<GreatCircle>& edges);
+
 // Where a polygon lies w.r.t. a circle.
 enum class Placement { kPositive, kNegative, kBoth, kOn };
 

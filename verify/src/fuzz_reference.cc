@@ -159,9 +159,6 @@ struct MV {
   Mp x, y, z;
 };
 MV ToMp(const QV& v) { return {Mp(v.x), Mp(v.y), Mp(v.z)}; }
-MV Cross(const MV& a, const MV& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
 Mp Dot(const MV& a, const MV& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 MV Unit(const MV& a) {
   const Mp l = Sqrt(Dot(a, a));
@@ -209,30 +206,58 @@ LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
   }
   if (c.size() < 3) return out;
 
-  // Lambert's formula and the solid angle in 256 bits from the exact vertices.
-  std::vector<MV> d;
-  for (const QV& v : c) d.push_back(ToMp(Sub(v, X)));
+  // Edges seen from x under more than pi / 2 are cut at the foot of the perpendicular from x (an
+  // exact rational point of the segment): each part then subtends less than pi / 2. An edge of
+  // nearly pi (a huge polygon passing 1e-150 from x, clipped to the hemisphere) has end
+  // directions too close to antipodal for 256 bits once rounded: the reference measured
+  // exactly pi where the truth is 2.42 sr.
+  std::vector<QV> e;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const QV& a = c[i];
+    const QV& b = c[(i + 1) % c.size()];
+    e.push_back(a);
+    const QV da = Sub(a, X), ab = Sub(b, a);
+    if (SignOf(Dot(da, Sub(b, X))) >= 0) continue;
+    const Q t = -Dot(da, ab) / Dot(ab, ab);
+    if (CGAL::sign(t) == CGAL::POSITIVE && t < Q(1)) e.push_back(Add(a, Scale(t, ab)));
+  }
+
+  // Lambert's formula and the solid angle in 256 bits, every cross and dot product of the
+  // directions formed exactly in rationals and rounded once.
+  std::vector<QV> dq;
+  for (const QV& v : e) dq.push_back(Sub(v, X));
+  std::vector<MV> d, u;
+  for (const QV& v : dq) {
+    d.push_back(ToMp(v));
+    u.push_back(Unit(d.back()));
+  }
   const MV nh = Unit(ToMp(N));
   Mp ff;
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    const MV& a = d[i];
-    const MV& b = d[(i + 1) % d.size()];
-    const MV ab = Cross(a, b);
-    const Mp len = Sqrt(Dot(ab, ab));
+  std::vector<MV> cross;
+  std::vector<Mp> dots;
+  for (std::size_t i = 0; i < dq.size(); ++i) {
+    const QV& a = dq[i];
+    const QV& b = dq[(i + 1) % dq.size()];
+    cross.push_back(ToMp(Cross(a, b)));
+    dots.push_back(Mp(Dot(a, b)));
+    const Mp len = Sqrt(Dot(cross.back(), cross.back()));
     if (IsZero(len)) continue;  // a repeated vertex: no edge
-    const Mp gamma = Atan2(len, Dot(a, b));
-    ff = ff + gamma * Dot(nh, ab) / len;
+    const Mp gamma = Atan2(len, dots.back());
+    ff = ff + gamma * Dot(nh, cross.back()) / len;
   }
   ff = ff / TwoPi();
-  std::vector<MV> u;
-  for (const MV& v : d) u.push_back(Unit(v));
+  // Fan from the apex c = the normalised sum of the unit vertex directions, which lies inside
+  // the convex spherical polygon (a vertex apex can have a nearly antipodal diagonal), with
+  // Omega(c, a, b) = 2 atan2(c . (a x b), |a||b| + a.b + (c.a)|b| + (c.b)|a|) (|c| = 1).
+  MV sum{Mp(), Mp(), Mp()};
+  for (const MV& v : u) sum = MV{sum.x + v.x, sum.y + v.y, sum.z + v.z};
+  const MV apex = Unit(sum);
   Mp omega;
-  for (std::size_t k = 1; k + 1 < u.size(); ++k) {
-    const MV& a = u[0];
-    const MV& b = u[k];
-    const MV& e = u[k + 1];
-    const Mp det = Dot(a, Cross(b, e));
-    const Mp den = One() + Dot(a, b) + Dot(a, e) + Dot(b, e);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const std::size_t j = (i + 1) % d.size();
+    const Mp la = Sqrt(Dot(d[i], d[i])), lb = Sqrt(Dot(d[j], d[j]));
+    const Mp det = Dot(apex, cross[i]);
+    const Mp den = la * lb + dots[i] + Dot(apex, d[i]) * lb + Dot(apex, d[j]) * la;
     const Mp half = Atan2(det, den);
     omega = omega + half + half;
   }

@@ -49,11 +49,15 @@ struct LoneEmitterReference {
 //   - the part P+ = polygon ∩ {p : n . (p - x) >= 0}, clipped exactly in rationals (vertices with
 //     n . (v - x) >= 0 are kept, each edge with strictly opposite end signs contributes its exact
 //     crossing point v_i + s_i / (s_i - s_j) (v_j - v_i));
+//   - every edge of P+ that x sees under more than pi / 2 cut at the foot of the perpendicular
+//     from x (exact), so that no two consecutive directions are nearly antipodal;
 //   - Lambert's formula (form_factor.h, paper eq. 3) on P+, in MPFR 256 bits from the exact
 //     rational vertices: FF = 1/(2 pi) sum_i gamma_i N^ . (d_i x d_{i+1}) / |d_i x d_{i+1}|,
-//     d_i = p_i - x, gamma_i = atan2(|d_i x d_{i+1}|, d_i . d_{i+1}) (zero edges contribute 0);
-//   - the solid angle of P+ as a fan from its first vertex by the Van Oosterom-Strackee formula
-//     Omega(a, b, c) = 2 atan2(det(a, b, c), 1 + a.b + a.c + b.c) (unit a, b, c).
+//     d_i = p_i - x, gamma_i = atan2(|d_i x d_{i+1}|, d_i . d_{i+1}) (zero edges contribute 0),
+//     with d_i x d_{i+1} and d_i . d_{i+1} exact rationals rounded once;
+//   - the solid angle of P+ as a fan from the normalised sum c of its unit vertex directions (an
+//     interior direction) by the Van Oosterom-Strackee formula, Omega(c, a, b) =
+//     2 atan2(c . (a x b), |a||b| + a.b + (c.a)|b| + (c.b)|a|) for |c| = 1.
 // Both are returned as magnitudes (the sign only says which way the polygon was traversed).
 // Irradiance() of a one-face scene with radiosity B gives B * form_factor when front and 0
 // otherwise (a face seen from behind emits nothing); its fragment (want_fragments) has this

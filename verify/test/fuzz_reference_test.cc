@@ -159,6 +159,25 @@ TEST(LoneEmitterReference, BackFacingAndEdgeOn) {
   EXPECT_TRUE(g.edge_on);
 }
 
+// A square of half-size 1e150 passing 1e-150 below x: seen from x it is the lower hemisphere
+// (to 1e-300), so clipped to the hemisphere of a normal tilted by alpha from +z it is a lune of
+// angle alpha, with solid angle 2 alpha and form factor (1 - cos alpha) / 2. Its two horizon
+// vertices are antipodal to within 1e-300: the reference measured exactly pi here before its long
+// edges were cut (found by the fuzz campaign on a 1e151 triangle).
+TEST(LoneEmitterReference, HugePolygonGrazingXIsALune) {
+  const double big = 1e150;
+  const std::vector<Vec3> square = {Vec3(-big, -0.75 * big, 0), Vec3(0.75 * big, -big, 0),
+                                    Vec3(big, 0.75 * big, 0), Vec3(-0.75 * big, big, 0)};
+  const Vec3 x(0.25, -0.5, 1e-150);
+  for (const Vec3& n : {Vec3(3, 1, 2), Vec3(-0.2, 0.1, 1), Vec3(1, -1, 0.01)}) {
+    const double cos_alpha = n.z / std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    const LoneEmitterReference r = ReferenceLoneEmitter(x, n, square);
+    EXPECT_TRUE(r.front);
+    ExpectRel(r.solid_angle, 2.0 * std::acos(cos_alpha), 1e-14, "lune area");
+    ExpectRel(r.form_factor, 0.5 * (1.0 - cos_alpha), 1e-14, "lune form factor");
+  }
+}
+
 TEST(LoneEmitterReference, BadInput) {
   const std::vector<Vec3> down = RectFacingDown(0, 1, 0, 1, 1);
   EXPECT_THROW(ReferenceLoneEmitter(Vec3(0.0), Vec3(0.0), down), Error);

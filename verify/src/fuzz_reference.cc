@@ -527,7 +527,9 @@ CrossingBound BoundFor(const QV& N, const Vec3& mag_n, const Vec3& eta, const Ve
   double dt = trivial;
   const double gap = fd - da - db;
   if (gap > 0x1p-26 * fd) {
-    const double tau = (fa * db + fb * da) / (fd * gap);
+    // Divided by fd first: fd * gap overflowed for coordinates near 1e52 (|A - B| ~ 1e155), made
+    // tau 0, and the bound too tight (a split found outside it at 3 times the "bound").
+    const double tau = ((fa / fd) * db + (fb / fd) * da) / gap;
     dt = std::min(trivial, tau + 2.01 * kEps * (t + tau) + kTiny);
   }
   for (int k = 0; k < 3; ++k) {

@@ -572,6 +572,28 @@ TEST(SplitCheck, PlainDoubleNormalIsCaughtOnSliverSplitters) {
   EXPECT_GT(caught, tried * 9 / 10) << caught << " of " << tried;
 }
 
+// Coordinates near 1e52 with a vertex a few ulps from the plane: the bound's evaluation overflowed
+// there (|A - B|^2 ~ 1e311) and came out far too tight, so a correct split "disagreed" (found by
+// the fuzz campaign). The bound holds and still catches a crossing moved by a little more than it.
+TEST(SplitCheck, BoundAtLargeScaleWithAVertexNearThePlane) {
+  const SplitCase k{
+      {Vec3(0x1.5800000000003p+173, 0x0p+0, 0x1.4p+171), Vec3(0x1.6p+171, 0x1p+172, 0x1.4p+171),
+       Vec3(0x1.5800000000003p+173, -0x1.8p+173, -0x1.8p+170)},
+      Vec3(-0x1.1p+173, -0x1.1000000000002p+173, -0x1.ffffffffffffdp+170),
+      Vec3(0x1.58p+173, 0x0p+0, 0x1.4p+171),
+      Vec3(-0x1p+169, -0x1.08p+174, -0x1.0000000000003p+171)};
+  const hemisphere::PlaneSplit s = Split(k);
+  ASSERT_EQ(s.crossings, 2u);
+  const SplitCheck r = Check(k, s);
+  EXPECT_TRUE(r.agrees) << r.detail;
+  EXPECT_LT(r.worst_error_over_bound, 1.0);
+  std::size_t q = 0;
+  while (std::find(k.polygon.begin(), k.polygon.end(), s.front[q]) != k.polygon.end()) ++q;
+  hemisphere::PlaneSplit w = s;
+  w.front[q].y += 1e-12 * std::fabs(w.front[q].x);  // 1e40: the bound is about 1e38
+  EXPECT_FALSE(Check(k, w).agrees);
+}
+
 TEST(SplitCheck, PlantedWrongSplitsAreCaught) {
   std::mt19937_64 rng(11);
   int planted = 0;

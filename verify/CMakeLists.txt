@@ -77,11 +77,9 @@ if(NUSSELT_BUILD_TESTS)
   add_test(NAME verify_clip_cli_bad_class
            COMMAND sh -c "\"$1\" clip --pairs 1 --class nope; test $? -eq 2" sh
                    $<TARGET_FILE:nusselt-verify>)
-  # The fuzz campaign, short, on the classes without open disagreements (near and scene have
-  # some, see verify/regressions/open/), and the reproducers of fixed bugs replayed.
+  # The fuzz campaign, short, over every class, and the reproducers of fixed bugs replayed.
   add_test(NAME verify_fuzz_cli
            COMMAND nusselt-verify fuzz --seconds 15 --seed 1 --threads 2 --no-progress
-                   --nef-fraction 0 --class coplanar --class touching --class interpenetrating
                    --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-out)
   set_tests_properties(verify_fuzz_cli PROPERTIES TIMEOUT 300)
   file(GLOB nusselt_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*.json)

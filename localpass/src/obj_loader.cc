@@ -323,7 +323,13 @@ class MtlReader : public tinyobj::MaterialReader {
         scanned_.push_back(Scanned{std::string(n), Vec3(0.0), Vec3(0.0), file});
         return;
       }
-      if ((t[0] != "Kd" && t[0] != "Ke") || scanned_.empty()) return;
+      if (scanned_.empty() && t[0][0] != '#') {
+        // tinyobjloader starts an unnamed material for it, which no usemtl can name.
+        error_ = file + ":" + std::to_string(line) + ": '" + std::string(t[0]) +
+                 "' before the first newmtl (it belongs to no material)";
+        return;
+      }
+      if (t[0] != "Kd" && t[0] != "Ke") return;
       const std::string where = file + ":" + std::to_string(line) + ": " + std::string(t[0]) + ": ";
       for (std::size_t i = 1; i < t.size(); ++i) {
         if (t[i][0] == '#') t.resize(i);
@@ -533,6 +539,18 @@ Scene LoadObj(const std::string& path, const LoadOptions& options) {
     for (const Vec3& p : f.vertices) distinct.emplace(p.x, p.y, p.z);
     if (distinct.size() < 3) {
       throw Error(ErrorCode::kBadFile, where + "fewer than 3 distinct vertices");
+    }
+    if (distinct.size() != f.vertices.size()) {
+      // A polygon that visits a point twice (f 1 2 3 2, or a repeated corner) is not simple.
+      for (std::size_t i = 0; i < f.vertices.size(); ++i) {
+        for (std::size_t j = i + 1; j < f.vertices.size(); ++j) {
+          if (f.vertices[i] == f.vertices[j]) {
+            throw Error(ErrorCode::kBadFile, where + "not a simple polygon: its vertices " +
+                                                 std::to_string(i + 1) + " and " +
+                                                 std::to_string(j + 1) + " are the same point");
+          }
+        }
+      }
     }
     const hemisphere::FaceShape shape = hemisphere::AnalyzeFace(f.vertices);
     if (shape.degenerate) {

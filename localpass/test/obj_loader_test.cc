@@ -156,6 +156,10 @@ TEST(LoadObj, Errors) {
   ExpectBadFile(file("curv.obj", tri + "curv 0 1 1 2\n"), {"curv.obj:4:", "free-form"});
   ExpectBadFile(file("dup.obj", tri + "f 1 2 2 1\n"),
                 {"dup.obj:4:", "face 0", "fewer than 3 distinct"});
+  ExpectBadFile(file("revisit.obj", tri + "f 1 2 3 2\n"),
+                {"revisit.obj:4:", "face 0", "not a simple polygon", "2 and 4"});
+  ExpectBadFile(file("samepoint.obj", tri + "v 1 0 0\nf 1 2 3 4\n"),
+                {"samepoint.obj:5:", "face 0", "not a simple polygon", "2 and 4"});
   ExpectBadFile(file("line.obj", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n"),
                 {"line.obj:4:", "zero area"});
   ExpectBadFile(file("bowtie.obj", "v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 4\n"),
@@ -185,6 +189,9 @@ TEST(LoadObj, Errors) {
   d.Write("nan.mtl", "# x\nnewmtl m\nKd 0.5 nan 0\n");
   ExpectBadFile(file("nanmtl.obj", "mtllib nan.mtl\n" + tri + "usemtl m\nf 1 2 3\n"),
                 {"nan.mtl:3:", "Kd", "not finite"});
+  d.Write("early.mtl", "# a comment\n\nKd 0.5 0.5 0.5\nnewmtl m\n");
+  ExpectBadFile(file("early.obj", "mtllib early.mtl\n" + tri + "f 1 2 3\n"),
+                {"early.mtl:3:", "Kd", "before the first newmtl"});
   // One value means grey (MTL rule); trailing blanks in newmtl names are not part of the name.
   d.Write("grey.mtl", "newmtl m  \nKd 0.25 # grey\nKe 2\n");
   const Scene grey = LoadObj(file("grey.obj", "mtllib grey.mtl\n" + tri + "usemtl m\nf 1 2 3\n"));

@@ -33,7 +33,7 @@
 // - a NaN, infinite or overflowing coordinate; a non-finite or negative `Kd` / `Ke` (MTL numbers
 //   are read by tinyobjloader, which turns an unparsable number into 0; no line is known for them);
 // - a degenerate face: fewer than 3 distinct vertices, or zero area (all vertices collinear,
-// exact);
+// exact), or one that visits the same point twice (repeated or revisited vertices);
 // - a face that is not a simple polygon (edges crossing or touching; exact, in its plane);
 // - a non-planar face: max over its vertices of the distance to the plane through the vertex
 //   centroid with the face's Newell normal, greater than planarity_tolerance x the face's

@@ -19,8 +19,7 @@
 // - an accepted scene has finite vertices, faces of >= 3 vertices whose indices are in range
 //   and match their coordinates, material indices in [-1, materials), finite non-negative Kd and
 //   Ke, triangles (when asked for) indexing the face's vertices, non_planarity in [0, tolerance]
-//   for faces accepted by the default options (faces with a repeated vertex, which the loader
-//   wrongly accepts, are skipped unless OBJ_FUZZER_STRICT_SIMPLE is set);
+//   for faces accepted by the default options, no face visiting a point twice;
 // - for accepted scenes of at most 64 faces: ExactScene builds from DirectFaces (the loader has
 //   validated every face), and Irradiance at a point off every face plane (tried from a few
 //   candidates near the bounding box centre) gives 0 <= covered <= 1 + 1e-12 and a finite H.
@@ -153,18 +152,12 @@ void CheckScene(const lp::Scene& s, const lp::LoadOptions& options, bool strict)
       Expect(f.non_planarity <= options.planarity_tolerance * (1 + 1e-12),
              name + "non-planar face accepted");
     }
-    // A face that visits a point twice is not a simple polygon and should be refused (scene.h);
-    // the loader accepts some (f 1 2 3 2: zero area, and no triangles; regressions/obj/, reported).
-    // OBJ_FUZZER_STRICT_SIMPLE=1 makes that a failure; by default such faces are skipped.
-    bool repeated = false;
+    // A face that visits a point twice is not a simple polygon and must be refused (scene.h;
+    // the loader accepted f 1 2 3 2 once: regressions/obj/repeated-vertices-accepted).
     for (std::size_t i = 0; i < f.vertices.size(); ++i) {
       for (std::size_t j = i + 1; j < f.vertices.size(); ++j) {
-        repeated = repeated || f.vertices[i] == f.vertices[j];
+        Expect(f.vertices[i] != f.vertices[j], name + "a repeated vertex was accepted");
       }
-    }
-    if (repeated) {
-      Expect(!std::getenv("OBJ_FUZZER_STRICT_SIMPLE"), name + "a repeated vertex was accepted");
-      continue;
     }
     if (options.triangulate) {
       Expect(!f.triangles.empty(), name + "no triangles");
@@ -220,26 +213,10 @@ void CheckIrradiance(const lp::Scene& s) {
       Expect(Finite(r.H), "H not finite");
     }
   } catch (const nusselt::Error& e) {
-    // Known bug (regressions/obj/irradiance-zero-direction, reported): form_factor.cc scales all
-    // directions of a fragment by one power of two, so with coordinates of very different
-    // magnitudes a direction underflows and the measurement throws kDegenerateInput. Skipped
-    // when the scene's non-zero coordinates span more than 2^100, unless
-    // OBJ_FUZZER_STRICT_MEASURE is set.
-    const std::string msg = e.what();
-    double lo = HUGE_VAL, hi = 0.0;
-    for (const lp::Face& f : s.faces) {
-      for (const Vec3& v : f.vertices) {
-        for (int k = 0; k < 3; ++k) {
-          if (v[k] == 0.0) continue;
-          lo = std::min(lo, std::fabs(v[k]));
-          hi = std::max(hi, std::fabs(v[k]));
-        }
-      }
-    }
-    const bool known = e.code() == nusselt::ErrorCode::kDegenerateInput &&
-                       msg.find("form factor") != std::string::npos && hi > lo * 0x1p100 &&
-                       !std::getenv("OBJ_FUZZER_STRICT_MEASURE");
-    if (!known) Fail("ExactScene / Irradiance refused a loaded scene: " + msg);
+    // Every face was validated by the loader, so nothing may be refused here (a direction that
+    // underflowed across a 2^100 range of coordinates once was: regressions/obj/
+    // irradiance-zero-direction).
+    Fail(std::string("ExactScene / Irradiance refused a loaded scene: ") + e.what());
   }
 }
 

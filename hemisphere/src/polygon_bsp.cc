@@ -192,9 +192,16 @@ void PolygonBsp::Conform() {
         const Vec3& lo = forward ? a : b;
         const Vec3& hi = forward ? b : a;
         on.clear();
-        for (const Vec3& w : points) {
+        // Candidates: the points (sorted by x first) whose x lies within the edge's x range,
+        // widened by more than OnSegment's slack (a point within it of the segment is no
+        // larger than the segment's ends, up to that slack).
+        const double widen = 0x1p-44 * std::fmax(InfNorm(lo), InfNorm(hi));
+        const double x0 = std::fmin(lo.x, hi.x) - widen, x1 = std::fmax(lo.x, hi.x) + widen;
+        auto it = std::lower_bound(points.begin(), points.end(), x0,
+                                   [](const Vec3& p, double value) { return p.x < value; });
+        for (; it != points.end() && it->x <= x1; ++it) {
           double t = 0.0;
-          if (OnSegment(lo, hi, w, &t)) on.emplace_back(t, w);
+          if (OnSegment(lo, hi, *it, &t)) on.emplace_back(t, *it);
         }
         std::sort(on.begin(), on.end(), [&](const auto& p, const auto& q) {
           return p.first != q.first ? p.first < q.first : less(p.second, q.second);

@@ -22,14 +22,18 @@ namespace nusselt::robust {
 
 // The oriented normal n_c of a great circle seen from x: (a - x) x (b - x) for an edge, n for a
 // plane (see GreatCircle), times 2^k (k = 0 unless the inputs are out of range, see above). Not
-// normalised.
+// normalised. When the double-word cross product cancels below 2^-48 of its largest product (an
+// edge whose end directions from x differ by less than about 2^-48, e.g. two points an ulp
+// apart), it is recomputed in exact rationals and rounded once per component, so every
+// component is within one ulp of the exact (scaled) value; zero exactly when a, b and x are
+// collinear.
 Vec3 CircleNormal(const Vec3& x, const GreatCircle& c);
 
 // The direction n1 x n2 of the implicit point of two circles, times a positive power of two (not
 // normalised; zero when the circles coincide or one is degenerate). When the double-word result
-// cancels below 2^-47 of its largest monomial (nearly coincident circles), it is recomputed in
-// exact rationals and rounded once per component, so its direction is always accurate to about
-// one ulp per component.
+// cancels below 2^-47 of its largest monomial (nearly coincident circles), or either circle's
+// normal cancels as in CircleNormal, it is recomputed in exact rationals and rounded once per
+// component, so its direction is always accurate to about one ulp per component.
 Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2);
 
 }  // namespace nusselt::robust

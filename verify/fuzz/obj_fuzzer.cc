@@ -6,9 +6,10 @@
 // The bytes up to the first NUL are the OBJ file, the bytes after it (if any) the MTL file. Both
 // are written to a temporary folder of this process (LoadObj reads files only): the OBJ as
 // scene.obj, the MTL under the first name of the first `mtllib` line when that name is a plain
-// file name (letters, digits, '.', '_', '-'; not "." or ".."), else as scene.mtl. LoadObj
-// resolves relative mtllib names against the OBJ's folder, so the scene finds its MTL; a
-// name with a path or an escape is not written and must be reported missing.
+// file name (letters, digits, '.', '_', '-'; not "." or ".."; at most 200 of them), as
+// scene.mtl when there is no mtllib line. LoadObj resolves relative mtllib names against the
+// OBJ's folder, so the scene finds its MTL; any other name (a path, an escape, one too long for
+// a file name) is not written and must be reported missing.
 //
 // ## Checks (a violation aborts)
 //
@@ -108,7 +109,10 @@ std::string MtlName(std::string_view obj) {
       if (!plain) return "";
       name += c;
     }
-    if (name.empty() || name == "." || name == ".." || name == "scene.obj") return "";
+    // A name longer than a file name may be (NAME_MAX, 255 on Linux) cannot be written either.
+    if (name.empty() || name == "." || name == ".." || name == "scene.obj" || name.size() > 200) {
+      return "";
+    }
     return name;
   }
   return "scene.mtl";

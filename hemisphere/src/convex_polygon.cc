@@ -2,6 +2,7 @@
 #include "nusselt/hemisphere/convex_polygon.h"
 
 #include <cmath>
+#include <utility>
 
 #include "nusselt/robust/constructions.h"
 
@@ -86,37 +87,51 @@ std::vector<Vec3> MeasureDirections(const Vec3& x, const std::vector<SphericalVe
   d.reserve(vertices.size());
   for (const SphericalVertex& v : vertices) d.push_back(v.Direction(x));
   if (d.size() < 2 || edges.size() != d.size()) return d;
-  const auto unit = [](const Vec3& v) {
-    // Scaled by a power of two first, so that the length neither overflows nor underflows.
+  // Unit vector and length, scaled by a power of two first so that neither overflows nor
+  // underflows (length 0 for a zero or non-finite vector).
+  struct Polar {
+    Vec3 unit{0.0};
+    double length = 0.0;
+  };
+  const auto polar = [](const Vec3& v) {
     const double m = std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
-    if (!(m > 0.0) || !std::isfinite(m)) return Vec3(0.0);
+    if (!(m > 0.0) || !std::isfinite(m)) return Polar{};
     int e = 0;
     std::frexp(m, &e);
     const Vec3 s(std::ldexp(v.x, -e), std::ldexp(v.y, -e), std::ldexp(v.z, -e));
-    return s / std::sqrt(s.x * s.x + s.y * s.y + s.z * s.z);
+    const double l = std::sqrt(s.x * s.x + s.y * s.y + s.z * s.z);
+    return Polar{s / l, std::ldexp(l, e)};
   };
-  std::vector<Vec3> out;
-  out.reserve(d.size() + 2);
+  std::vector<Polar> u;
+  u.reserve(d.size());
+  for (const Vec3& v : d) u.push_back(polar(v));
+  // The midpoint of every edge longer than 2 pi / 3 (cos of its length below -1/2), if any (most
+  // fragments have none: then d is returned as it is).
+  std::vector<std::pair<std::size_t, Vec3>> mid;
   for (std::size_t i = 0; i < d.size(); ++i) {
-    const Vec3& a = d[i];
-    const Vec3& b = d[(i + 1) % d.size()];
-    out.push_back(a);
-    const Vec3 ua = unit(a), ub = unit(b);
-    // cos of the edge's length below -1/2: longer than 2 pi / 3.
+    const std::size_t j = (i + 1) % d.size();
+    const Vec3& ua = u[i].unit;
+    const Vec3& ub = u[j].unit;
     if (!(ua.x * ub.x + ua.y * ub.y + ua.z * ub.z < -0.5)) continue;
-    const Vec3 nc = unit(robust::CircleNormal(x, edges[i]));
+    const Vec3 nc = polar(robust::CircleNormal(x, edges[i])).unit;
     if (nc == Vec3(0.0)) continue;
     // Walking from a with the interior (nc's side) on the left goes along nc x a; the point half
     // way to b is nc x (a - b) (unit vectors), whatever the length, pi included.
     const Vec3 w = ua - ub;
     const Vec3 m =
-        unit(Vec3(nc.y * w.z - nc.z * w.y, nc.z * w.x - nc.x * w.z, nc.x * w.y - nc.y * w.x));
+        polar(Vec3(nc.y * w.z - nc.z * w.y, nc.z * w.x - nc.x * w.z, nc.x * w.y - nc.y * w.x)).unit;
     if (m == Vec3(0.0)) continue;
     // About as long as its neighbours (form_factor.h: comparable lengths keep kappa small).
-    const double la = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
-    const double lb = std::sqrt(b.x * b.x + b.y * b.y + b.z * b.z);
-    const double len = 0.5 * la + 0.5 * lb;
-    out.push_back(std::isfinite(len) && len > 0.0 ? m * len : m);
+    const double len = 0.5 * u[i].length + 0.5 * u[j].length;
+    mid.emplace_back(i, std::isfinite(len) && len > 0.0 ? m * len : m);
+  }
+  if (mid.empty()) return d;
+  std::vector<Vec3> out;
+  out.reserve(d.size() + mid.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    out.push_back(d[i]);
+    if (k < mid.size() && mid[k].first == i) out.push_back(mid[k++].second);
   }
   return out;
 }

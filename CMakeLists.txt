@@ -32,6 +32,7 @@ endif()
 
 add_subdirectory(robust)
 add_subdirectory(hemisphere)
+add_subdirectory(scene)
 
 # verify/ and bench/ need CGAL (and MPFR / Benchmark); they are optional so the core never needs them.
 if(NOT NUSSELT_BUILD_VERIFY STREQUAL "OFF" OR NOT NUSSELT_BUILD_BENCH STREQUAL "OFF")

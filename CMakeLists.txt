@@ -28,6 +28,7 @@ if(NUSSELT_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
   include(GoogleTest)
+  include(NusseltScenes)
 endif()
 
 add_subdirectory(robust)

@@ -1,11 +1,11 @@
-# nusselt::hemisphere — spherical polygons seen from x, clipping, visibility, form factors.
+# nusselt::hemisphere — spherical polygons seen from x, clipping, visibility, form factors, and the
+# 3D BSP of convex planar pieces (no scene model: that is scene/).
 add_library(nusselt_hemisphere
   src/boolean.cc
   src/convex_polygon.cc
   src/coverage.cc
   src/face_decomposition.cc
   src/form_factor.cc
-  src/irradiance.cc
   src/polygon_bsp.cc
   src/projection.cc)
 add_library(nusselt::hemisphere ALIAS nusselt_hemisphere)
@@ -29,8 +29,7 @@ if(NUSSELT_BUILD_TESTS)
     test/boolean_test.cc
     test/form_factor_test.cc
     test/coverage_test.cc
-    test/face_decomposition_test.cc
-    test/irradiance_test.cc)
+    test/face_decomposition_test.cc)
   target_link_libraries(nusselt_hemisphere_test PRIVATE nusselt_hemisphere PkgConfig::NUSSELT_MPFR GTest::gtest_main)
   nusselt_target_options(nusselt_hemisphere_test)
   gtest_discover_tests(nusselt_hemisphere_test DISCOVERY_TIMEOUT 60)

@@ -1,26 +1,16 @@
-# localpass/: nusselt::localpass (scene import; later patching, global and local pass, image
-# output) and the `nusselt` command line.
+# localpass/: nusselt::localpass (the global and local pass and image output, to come) and the
+# `nusselt` command line.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)
-# Debian's libtinyobjloader-dev exports tinyobjloader::tinyobjloader (float) and
-# tinyobjloader::tinyobjloader_double (TINYOBJLOADER_USE_DOUBLE); we read in double.
-find_package(tinyobjloader CONFIG REQUIRED)
 
-add_library(nusselt_localpass
-  src/obj_loader.cc)
+# No sources yet: the name is kept (installed and exported) for the renderer; for now it is the
+# scene layer below it.
+add_library(nusselt_localpass INTERFACE)
 add_library(nusselt::localpass ALIAS nusselt_localpass)
-set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass OUTPUT_NAME nusselt_localpass
-                                                   POSITION_INDEPENDENT_CODE ON)
-target_include_directories(nusselt_localpass PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nusselt_localpass PUBLIC nusselt::hemisphere PRIVATE tinyobjloader::tinyobjloader_double)
-target_compile_features(nusselt_localpass PUBLIC cxx_std_20)
-nusselt_target_options(nusselt_localpass)
-install(TARGETS nusselt_localpass EXPORT nusselt-targets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass)
+target_link_libraries(nusselt_localpass INTERFACE nusselt::scene)
+install(TARGETS nusselt_localpass EXPORT nusselt-targets)
 
 add_executable(nusselt
   app/main.cc
@@ -51,20 +41,30 @@ if(NUSSELT_BUILD_TESTS)
   add_test(NAME localpass.no_subcommand COMMAND nusselt)
   set_tests_properties(localpass.no_subcommand PROPERTIES WILL_FAIL TRUE)
 
-  # `nusselt irradiance` on the shared Cornell box (when present): runs, names the non-planar face
-  # without --allow-non-planar, rejects unknown options.
-  set(NUSSELT_SCENES_DIR "/work/shared/scenes" CACHE PATH "Folder of the shared test scenes (optional)")
+  # `nusselt irradiance` with an unknown option, on a scene and points that exist (so only the
+  # option can make it fail): a usage error whose message names the option.
+  set(_irr_dir ${CMAKE_CURRENT_BINARY_DIR}/irradiance-test)
+  file(WRITE ${_irr_dir}/tri.obj "v 0 0 1\nv 0 1 1\nv 1 0 1\nf 1 2 3\n")
+  file(WRITE ${_irr_dir}/points.json "[{\"p\": [0.25, 0.25, 0], \"n\": [0, 0, 1]}]\n")
+  add_test(NAME localpass.irradiance_runs
+           COMMAND nusselt irradiance ${_irr_dir}/tri.obj --points ${_irr_dir}/points.json)
+  set_tests_properties(localpass.irradiance_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"covered\"")
   add_test(NAME localpass.irradiance_unknown_option
-           COMMAND nusselt irradiance x.obj --points p.json --no-such-option)
-  set_tests_properties(localpass.irradiance_unknown_option PROPERTIES WILL_FAIL TRUE)
+           COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:nusselt>
+                   "-DARGS=irradiance|${_irr_dir}/tri.obj|--points|${_irr_dir}/points.json|--no-such-option"
+                   -DSTATUS=usage "-DSTDERR=--no-such-option"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
   add_test(NAME localpass.irradiance_missing_scene
-           COMMAND nusselt irradiance no-such-scene.obj --points no-such-points.json)
-  set_tests_properties(localpass.irradiance_missing_scene PROPERTIES WILL_FAIL TRUE)
+           COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:nusselt>
+                   "-DARGS=irradiance|no-such-scene.obj|--points|${_irr_dir}/points.json"
+                   -DSTATUS=1 "-DSTDERR=no-such-scene.obj: cannot open"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
 
   # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
   add_executable(nusselt_localpass_test
-    test/obj_loader_test.cc
     test/irradiance_cli_test.cc)
+  # test_files.h (temporary folders) is shared with scene/test.
+  target_include_directories(nusselt_localpass_test PRIVATE ${PROJECT_SOURCE_DIR}/scene/test)
   target_link_libraries(nusselt_localpass_test PRIVATE nusselt_localpass nlohmann_json::nlohmann_json
                                                       GTest::gtest_main)
   target_compile_definitions(nusselt_localpass_test PRIVATE

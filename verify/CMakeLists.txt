@@ -31,7 +31,8 @@ target_link_libraries(nusselt_verify_fuzzref PUBLIC nusselt_verify_cases nusselt
 nusselt_target_options(nusselt_verify_fuzzref)
 if(NUSSELT_BUILD_TESTS)
   add_executable(nusselt_verify_fuzzref_test test/fuzz_reference_test.cc)
-  target_link_libraries(nusselt_verify_fuzzref_test PRIVATE nusselt_verify_fuzzref GTest::gtest_main)
+  target_link_libraries(nusselt_verify_fuzzref_test PRIVATE nusselt_verify_fuzzref nusselt::scene
+                                                            GTest::gtest_main)
   nusselt_target_options(nusselt_verify_fuzzref_test)
   gtest_discover_tests(nusselt_verify_fuzzref_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
@@ -46,7 +47,8 @@ add_library(nusselt_verify_campaigns STATIC
             src/fuzz_checks.cc src/fuzz_campaign.cc)
 target_link_libraries(nusselt_verify_campaigns PUBLIC nusselt_verify_reference nusselt_verify_cases
                                                       nusselt_verify_nef nusselt_verify_fuzzref
-                                                      nlohmann_json::nlohmann_json Threads::Threads)
+                                                      nusselt::scene nlohmann_json::nlohmann_json
+                                                      Threads::Threads)
 nusselt_target_options(nusselt_verify_campaigns)
 
 add_executable(nusselt-verify src/main.cc)

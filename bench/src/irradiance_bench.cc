@@ -1,5 +1,5 @@
 // irradiance_bruteforce/<scene>: exact irradiance at one point by brute force over all faces
-// (hemisphere::Irradiance: 3D BSP order, exact projection, spherical coverage BSP, eq. 3-4).
+// (scene::Irradiance: 3D BSP order, exact projection, spherical coverage BSP, eq. 3-4).
 // Scenes are generated here, deterministically, so the benchmark needs no files:
 //   room3k  a 6 x 4 x 3 room whose walls are split into 20 x 20 patches, furnished with 20 boxes
 //           of 24 patches (some through each other and through the floor) and one emitting
@@ -12,12 +12,11 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "nusselt/hemisphere/irradiance.h"
+#include "nusselt/scene/exact_scene.h"
 
 namespace nusselt::bench {
 namespace {
 
-using hemisphere::SceneFace;
 using robust::Vec3;
 
 struct Rng {
@@ -31,7 +30,7 @@ struct Rng {
 };
 
 // Box [lo, hi], faces split into n x n patches, facing inward or outward.
-void AddBox(std::vector<SceneFace>& faces, const Vec3& lo, const Vec3& hi, bool inward, int n) {
+void AddBox(std::vector<scene::Face>& faces, const Vec3& lo, const Vec3& hi, bool inward, int n) {
   const Vec3 d = hi - lo;
   for (int axis = 0; axis < 3; ++axis) {
     for (int side = 0; side < 2; ++side) {
@@ -45,8 +44,7 @@ void AddBox(std::vector<SceneFace>& faces, const Vec3& lo, const Vec3& hi, bool 
       for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) {
           const Vec3 a = origin + double(i) * u + double(j) * v;
-          SceneFace f;
-          f.id = static_cast<int>(faces.size());
+          scene::Face f;
           f.vertices = flip ? std::vector<Vec3>{a, a + v, a + u + v, a + u}
                             : std::vector<Vec3>{a, a + u, a + u + v, a + v};
           faces.push_back(f);
@@ -57,7 +55,8 @@ void AddBox(std::vector<SceneFace>& faces, const Vec3& lo, const Vec3& hi, bool 
 }
 
 struct BenchScene {
-  std::vector<SceneFace> faces;
+  std::vector<scene::Face> faces;
+  std::vector<scene::SideRadiosity> radiosity;  // one per face
   std::vector<std::pair<Vec3, Vec3>> points;
 };
 
@@ -73,12 +72,12 @@ BenchScene Room(int wall_patches, int boxes) {
     AddBox(s.faces, lo, lo + size, false, 2);
     solids.push_back({lo, lo + size});
   }
-  SceneFace light;
-  light.id = static_cast<int>(s.faces.size());
+  scene::Face light;
   light.vertices = {Vec3(2.5, 1.5, 2.99), Vec3(2.5, 2.5, 2.99), Vec3(3.5, 2.5, 2.99),
                     Vec3(3.5, 1.5, 2.99)};  // facing down
-  light.radiosity = Vec3(17.0, 12.0, 4.0);
   s.faces.push_back(light);
+  s.radiosity.resize(s.faces.size());  // only the light emits, from its front
+  s.radiosity.back().front = Vec3(17.0, 12.0, 4.0);
   while (s.points.size() < 64) {
     const Vec3 p(0.05 + 5.9 * rng.Next(), 0.05 + 3.9 * rng.Next(), 0.05 + 2.8 * rng.Next());
     bool inside = false;
@@ -96,18 +95,18 @@ BenchScene Room(int wall_patches, int boxes) {
 void Irradiance(benchmark::State& state, int wall_patches, int boxes) {
   BenchScene s = Room(wall_patches, boxes);
   const std::size_t faces = s.faces.size();
-  const hemisphere::ExactScene scene(std::move(s.faces));
+  const scene::ExactScene exact(s.faces, s.radiosity);
   std::size_t i = 0, projected = 0, calls = 0;
   for ([[maybe_unused]] auto _ : state) {
     const auto& [p, n] = s.points[i];
-    const hemisphere::PointIrradiance r = hemisphere::Irradiance(scene, p, n);
+    const scene::PointIrradiance r = scene::Irradiance(exact, p, n);
     benchmark::DoNotOptimize(r.H);
     projected += r.patches_projected;
     ++calls;
     i = (i + 1) % s.points.size();
   }
   state.counters["faces"] = static_cast<double>(faces);
-  state.counters["pieces"] = static_cast<double>(scene.piece_count());
+  state.counters["pieces"] = static_cast<double>(exact.piece_count());
   state.counters["patches_projected"] =
       calls ? static_cast<double>(projected) / static_cast<double>(calls) : 0.0;
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,11 +11,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
 #include <vector>
 
-#include "nusselt/hemisphere/irradiance.h"
-#include "nusselt/localpass/scene.h"
 #include "nusselt/robust/error.h"
+#include "nusselt/scene/exact_scene.h"
+#include "nusselt/scene/load.h"
 
 namespace nusselt::app {
 namespace {
@@ -72,16 +76,20 @@ std::vector<Query> ReadPoints(const std::string& path) {
   return out;
 }
 
-}  // namespace
-
-int RunIrradiance(const IrradianceCommandOptions& options) {
-  localpass::LoadOptions load;
+scene::Scene Load(const IrradianceCommandOptions& options) {
+  scene::LoadOptions load;
   load.planarity_tolerance = options.planarity_tolerance;
   load.allow_non_planar = options.allow_non_planar;
   load.allow_missing_materials = options.allow_missing_materials;
-  localpass::Scene scene;
+  load.two_sided = options.two_sided;
+  for (const std::string& text : options.emitters) {
+    scene::EmitterOverride e;
+    const std::string why = ParseEmitter(text, &e);
+    if (!why.empty()) throw Error(ErrorCode::kBadOption, "--emitter: " + why);
+    load.emitters.push_back(e);
+  }
   try {
-    scene = localpass::LoadObj(options.scene, load);
+    return scene::LoadScene(options.scene, load);
   } catch (const Error& e) {
     // Name the command-line switch that relaxes the check, where there is one.
     std::string what = e.what();
@@ -95,13 +103,48 @@ int RunIrradiance(const IrradianceCommandOptions& options) {
     }
     throw Error(e.code(), what);
   }
+}
+
+}  // namespace
+
+std::string ParseEmitter(const std::string& text, scene::EmitterOverride* out) {
+  const std::size_t eq = text.rfind('=');
+  if (eq == std::string::npos || eq == 0) {
+    return "'" + text + "' is not MATERIAL=R,G,B";
+  }
+  scene::EmitterOverride e;
+  e.material = text.substr(0, eq);
+  const std::string rgb = text.substr(eq + 1);
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? rgb.find(',', at) : rgb.size();
+    if (end == std::string::npos) return "'" + text + "': expected three numbers R,G,B";
+    const std::string_view tok(rgb.data() + at, end - at);
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+    if (tok.empty() || ec != std::errc() || ptr != tok.data() + tok.size()) {
+      return "'" + text + "': '" + std::string(tok) + "' is not a number";
+    }
+    if (!std::isfinite(v) || v < 0.0) {
+      return "'" + text + "': the emission must be finite and non-negative";
+    }
+    e.emission[k] = v;
+    at = end + 1;
+  }
+  *out = std::move(e);
+  return {};
+}
+
+int RunIrradiance(const IrradianceCommandOptions& options) {
+  const scene::Scene scene = Load(options);
   for (const std::string& w : scene.warnings)
     std::fprintf(stderr, "nusselt: warning: %s\n", w.c_str());
   const std::vector<Query> points = ReadPoints(options.points);
 
-  // --direct: B = Ke. The global pass does not exist yet, so this is the only mode.
-  const hemisphere::ExactScene exact(localpass::DirectFaces(scene));
-  hemisphere::IrradianceOptions io;
+  // --direct: B = E on the front, 0 on the back. The global pass does not exist yet, so this is
+  // the only mode.
+  const scene::ExactScene exact(scene, scene::DirectRadiosity(scene));
+  scene::IrradianceOptions io;
   io.cull_backfaces = options.cull_backfaces;
   io.want_fragments = options.fragments;
 
@@ -110,9 +153,9 @@ int RunIrradiance(const IrradianceCommandOptions& options) {
   auto last = start;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < points.size(); ++i) {
-    hemisphere::PointIrradiance r;
+    scene::PointIrradiance r;
     try {
-      r = hemisphere::Irradiance(exact, points[i].p, points[i].n, io);
+      r = scene::Irradiance(exact, points[i].p, points[i].n, io);
     } catch (const Error& e) {
       throw Error(e.code(), options.points + ": point " + std::to_string(i) + ": " + e.what());
     }
@@ -123,7 +166,7 @@ int RunIrradiance(const IrradianceCommandOptions& options) {
     o["fully_covered"] = r.fully_covered;
     if (options.fragments) {
       nlohmann::ordered_json f = nlohmann::ordered_json::array();
-      for (const hemisphere::FaceFragment& g : r.fragments) {
+      for (const scene::FaceFragment& g : r.fragments) {
         f.push_back({{"face", g.face},
                      {"front", g.front},
                      {"solid_angle", g.solid_angle},

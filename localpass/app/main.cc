@@ -1,8 +1,9 @@
 // localpass/app/main.cc — the `nusselt` command line.
 //
 //   nusselt demo [--out DIR] [--json]   naive vs exact orientation on a near-degenerate grid
-//   nusselt irradiance SCENE.obj --points POINTS.json [--direct] [--fragments] [--cull-backfaces]
+//   nusselt irradiance SCENE --points POINTS.json [--direct] [--fragments] [--cull-backfaces]
 //                      [--allow-non-planar] [--allow-missing-materials] [--planarity-tolerance T]
+//                      [--two-sided] [--emitter MATERIAL=R,G,B]...
 //                                       exact irradiance at points (irradiance_command.h)
 //   nusselt --version | --help
 //
@@ -41,12 +42,15 @@ int main(int argc, char** argv) {
   nusselt::app::IrradianceCommandOptions irr;
   CLI::App* irr_command = app.add_subcommand(
       "irradiance",
-      "Exact irradiance H (paper eq. 4) at points, by brute force over all faces of an OBJ scene; "
+      "Exact irradiance H (paper eq. 4) at points, by brute force over all faces of a scene; "
       "prints one JSON object {\"points\":[{\"H\":[r,g,b],\"covered\":c,"
       "\"patches_projected\":k,...},...]}");
-  irr_command->add_option("scene", irr.scene, "Wavefront OBJ scene (materials from its MTL files)")
+  irr_command
+      ->add_option("scene", irr.scene,
+                   "The scene: a Wavefront OBJ file (materials from its MTL files); Mitsuba .xml "
+                   "files and builtin:NAME scenes are recognised but not readable yet")
       ->required()
-      ->type_name("SCENE.obj");
+      ->type_name("SCENE");
   irr_command
       ->add_option("--points", irr.points,
                    "JSON array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...] "
@@ -54,7 +58,8 @@ int main(int argc, char** argv) {
       ->required()
       ->type_name("POINTS.json");
   irr_command->add_flag("--direct", irr.direct,
-                        "Radiosity B of every face is its MTL Ke (emitters only, no global pass). "
+                        "Radiosity B of every face is its emission (MTL Ke) on its front side and "
+                        "0 on its back (emitters only, no global pass). "
                         "The global pass does not exist yet: without --direct the command does "
                         "the same");
   irr_command->add_flag("--fragments", irr.fragments,
@@ -72,6 +77,22 @@ int main(int argc, char** argv) {
       ->add_option("--planarity-tolerance", irr.planarity_tolerance,
                    "Largest vertex distance from a face's plane, relative to its diameter")
       ->capture_default_str();
+  irr_command->add_flag("--two-sided", irr.two_sided,
+                        "Make every material two-sided: back sides reflect like the front (and "
+                        "emit nothing) instead of being black");
+  irr_command
+      ->add_option("--emitter", irr.emitters,
+                   "Make material MATERIAL emit R,G,B from its faces' front sides, replacing its "
+                   "Ke (repeatable; applied in order)")
+      ->type_name("MATERIAL=R,G,B")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            nusselt::scene::EmitterOverride e;
+            return nusselt::app::ParseEmitter(text, &e);
+          },
+          "MATERIAL=R,G,B"));
 
   CLI11_PARSE(app, argc, argv);
 

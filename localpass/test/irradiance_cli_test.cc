@@ -29,11 +29,14 @@ namespace {
 using hemisphere::ParallelRectangleFormFactor;
 using hemisphere::PerpendicularRectangleFormFactor;
 using robust::Vec3;
-using test_util::ReadFile;
-using test_util::TempDir;
+using scene::test_util::ReadFile;
+using scene::test_util::TempDir;
 
 const std::string kCli = NUSSELT_CLI;
 const std::string kScenes = NUSSELT_SCENES_DIR;
+// The shared scenes are optional outside CI (cmake/NusseltScenes.cmake): without them the scene
+// tests skip, naming the missing file.
+const char* const kNoScenes = " not present (NUSSELT_SCENES_DIR: the shared scenes folder)";
 
 struct Result {
   int code = -1;
@@ -262,7 +265,8 @@ std::vector<std::pair<Vec3, Vec3>> CornellPoints() {
 
 TEST(IrradianceCli, ClosedCornellBoxIsCovered) {
   const Cornell c = ReadCornell();
-  if (c.faces.empty()) GTEST_SKIP() << "no shared scenes";
+  if (c.faces.empty())
+    GTEST_SKIP() << kScenes << "/cornell-box/CornellBox-Original.obj" << kNoScenes;
   ASSERT_EQ(c.faces.size(), 19u);
   TempDir d;
   std::vector<std::size_t> order(c.faces.size());
@@ -285,7 +289,7 @@ TEST(IrradianceCli, ClosedCornellBoxIsCovered) {
 
 TEST(IrradianceCli, CornellBoxMmHasNoEmitters) {
   const std::string obj = kScenes + "/cornell-box-mm/cornell_box.obj";
-  if (!std::filesystem::exists(obj)) GTEST_SKIP() << "no shared scenes";
+  if (!std::filesystem::exists(obj)) GTEST_SKIP() << obj << kNoScenes;
   TempDir d;
   const std::string pts = WritePoints(d, "p.json", {{Vec3(278, 1, 279), Vec3(0, 1, 0)}});
   const nlohmann::json j = Irradiance(d, obj, pts, "--direct --allow-non-planar");
@@ -295,7 +299,8 @@ TEST(IrradianceCli, CornellBoxMmHasNoEmitters) {
 
 TEST(IrradianceCli, ShufflingFacesChangesNothing) {
   const Cornell c = ReadCornell();
-  if (c.faces.empty()) GTEST_SKIP() << "no shared scenes";
+  if (c.faces.empty())
+    GTEST_SKIP() << kScenes << "/cornell-box/CornellBox-Original.obj" << kNoScenes;
   TempDir d;
   std::vector<std::size_t> order(c.faces.size());
   std::iota(order.begin(), order.end(), 0);
@@ -345,6 +350,45 @@ TEST(IrradianceCli, ShufflingFacesChangesNothing) {
   }
 }
 
+// --emitter gives a material an emission on its faces' front sides; --two-sided changes only
+// reflection, which direct lighting does not use; bad values are errors naming the option.
+TEST(IrradianceCli, EmitterOverridesAndTwoSided) {
+  TempDir d;
+  const double c = 1.5;
+  const std::string obj = WriteScene(d, "panel", {Ceiling(0, 1, 0, 2, c)}, {Vec3(0.0)});  // "dark"
+  const std::string pts =
+      WritePoints(d, "p.json", {{Vec3(0.0), Vec3(0, 0, 1)}, {Vec3(0, 0, 2 * c), Vec3(0, 0, -1)}});
+  const double f = ParallelRectangleFormFactor(1, 2, c);
+  const nlohmann::json plain = Irradiance(d, obj, pts);
+  EXPECT_EQ(plain["points"][0]["H"], nlohmann::json::array({0.0, 0.0, 0.0}));
+  for (const std::string extra : {"", " --two-sided"}) {
+    const nlohmann::json j = Irradiance(d, obj, pts, "--direct --emitter dark=2,3,0.5" + extra);
+    ExpectRel(j["points"][0]["H"][0].get<double>(), 2 * f, "front" + extra);
+    ExpectRel(j["points"][0]["H"][1].get<double>(), 3 * f, "front" + extra);
+    ExpectRel(j["points"][0]["H"][2].get<double>(), 0.5 * f, "front" + extra);
+    // Above the panel: its back, which emits nothing, two-sided or not.
+    EXPECT_EQ(j["points"][1]["H"], nlohmann::json::array({0.0, 0.0, 0.0})) << extra;
+    ExpectRel(j["points"][1]["covered"].get<double>(), f, "back covered" + extra);
+  }
+  // Repeated: applied in order, the last one wins.
+  const nlohmann::json twice = Irradiance(d, obj, pts, "--emitter dark=9,9,9 --emitter dark=1,1,1");
+  ExpectRel(twice["points"][0]["H"][0].get<double>(), f, "last override");
+
+  const std::string base = "irradiance " + Quote(obj) + " --points " + Quote(pts);
+  const Result ghost = RunCli(d, base + " --emitter ghost=1,1,1");
+  EXPECT_EQ(ghost.code, 1);
+  EXPECT_NE(ghost.err.find("emitter 'ghost'"), std::string::npos) << ghost.err;
+  EXPECT_NE(ghost.err.find("'dark'"), std::string::npos) << ghost.err;  // lists the materials
+  EXPECT_TRUE(ghost.out.empty());
+  for (const std::string bad : {"dark=1,2", "dark=1,-2,3", "dark=1,2,3,4", "=1,2,3", "dark",
+                                "dark=1,x,3", "dark=inf,0,0"}) {
+    const Result r = RunCli(d, base + " --emitter '" + bad + "'");
+    EXPECT_GE(r.code, 100) << bad << ": " << r.err;  // a usage error (CLI11), not a run
+    EXPECT_NE(r.err.find("--emitter"), std::string::npos) << bad << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad;
+  }
+}
+
 TEST(IrradianceCli, Errors) {
   TempDir d;
   const std::string good = WriteScene(d, "good", {Ceiling(0, 1, 0, 1, 1)}, {Vec3(1.0)});
@@ -388,6 +432,13 @@ TEST(IrradianceCli, Errors) {
                {"none.json", "cannot open"});
   expect_error("irradiance " + Quote(good) + " --points " + Quote(pts) + " --bogus", {"--bogus"});
   expect_error("irradiance " + Quote(good), {"--points"});
+  // Sources LoadScene refuses, naming them.
+  const std::string ply = d.Write("mesh.ply", "ply\n");
+  expect_error("irradiance " + Quote(ply) + " --points " + Quote(pts),
+               {ply, "unknown scene format"});
+  expect_error("irradiance " + Quote(d.Path("")) + " --points " + Quote(pts), {"folder"});
+  expect_error("irradiance builtin:nothing --points " + Quote(pts),
+               {"bad-option", "unknown built-in scene 'nothing'"});
   // Good input works, and --help documents --direct.
   EXPECT_EQ(RunCli(d, "irradiance " + Quote(good) + " --points " + Quote(pts)).code, 0);
   const Result help = RunCli(d, "irradiance --help");

@@ -24,4 +24,4 @@ nusselt_fuzzer(clipper_fuzzer clipper_fuzzer.cc)
 target_link_libraries(clipper_fuzzer PRIVATE nusselt::hemisphere)
 
 nusselt_fuzzer(obj_fuzzer obj_fuzzer.cc)
-target_link_libraries(obj_fuzzer PRIVATE nusselt::localpass nusselt::hemisphere)
+target_link_libraries(obj_fuzzer PRIVATE nusselt::scene)

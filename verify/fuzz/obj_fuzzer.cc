@@ -1,5 +1,5 @@
-// verify/fuzz/obj_fuzzer.cc — libFuzzer harness for the OBJ/MTL reader (localpass/scene.h) and,
-// on small scenes it accepts, the exact irradiance query (hemisphere/irradiance.h).
+// verify/fuzz/obj_fuzzer.cc — libFuzzer harness for the OBJ/MTL reader (scene/obj.h) and, on
+// small scenes it accepts, the exact irradiance query (scene/exact_scene.h).
 //
 // ## Input
 //
@@ -14,20 +14,22 @@
 // ## Checks (a violation aborts)
 //
 // - LoadObj with the default options and with permissive ones (allow_non_planar,
-//   allow_missing_materials, triangulate) either returns or throws nusselt::Error kBadFile whose
-//   message names the OBJ or the MTL file; nothing else is thrown, no sanitizer report;
+//   allow_missing_materials) either returns or throws nusselt::Error kBadFile whose message names
+//   the OBJ or the MTL file; nothing else is thrown, no sanitizer report;
 // - whatever the default options accept, the permissive ones accept with the same faces;
-// - an accepted scene has finite vertices, faces of >= 3 vertices whose indices are in range
-//   and match their coordinates, material indices in [-1, materials), finite non-negative Kd and
-//   Ke, triangles (when asked for) indexing the face's vertices, non_planarity in [0, tolerance]
-//   for faces accepted by the default options, no face visiting a point twice;
-// - for accepted scenes of at most 64 faces: ExactScene builds from DirectFaces (the loader has
-//   validated every face), and Irradiance at a point off every face plane (tried from a few
-//   candidates near the bounding box centre) gives 0 <= covered <= 1 + 1e-12 and a finite H.
+// - an accepted scene has finite vertices, faces of >= 3 vertices that say their file and line,
+//   material indices in [-1, materials), reflectances in [0, 1], finite non-negative emissions,
+//   for faces accepted by the default options a measured non-planarity within the tolerance
+//   (validate.h MeasurePlanarity, for faces that are not exactly planar), no face visiting a
+//   point twice;
+// - for accepted scenes of at most 64 faces: ExactScene builds from the scene and its
+//   DirectRadiosity (the loader has validated every face), and Irradiance at a point off every
+//   face plane (tried from a few candidates near the bounding box centre) gives
+//   0 <= covered <= 1 + 1e-12 and a finite H.
 //
 // With OBJ_FUZZER_VERBOSE set in the environment, every error message is printed (to check by
 // eye which ones carry a line number: the MTL numbers read by tinyobjloader and its own errors
-// have none, scene.h).
+// have none, obj.h).
 #include <unistd.h>
 
 #include <algorithm>
@@ -44,16 +46,17 @@
 
 #include <glm/common.hpp>
 
-#include "nusselt/hemisphere/irradiance.h"
-#include "nusselt/localpass/scene.h"
+#include "nusselt/hemisphere/face_decomposition.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/robust/predicates.h"
+#include "nusselt/scene/exact_scene.h"
+#include "nusselt/scene/obj.h"
+#include "nusselt/scene/validate.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-namespace lp = nusselt::localpass;
-namespace hs = nusselt::hemisphere;
+namespace sc = nusselt::scene;
 using nusselt::robust::Sign;
 using nusselt::robust::Vec3;
 
@@ -119,9 +122,9 @@ std::string MtlName(std::string_view obj) {
 }
 
 // Loads with the given options; nullopt-like false when the loader refused the file.
-bool Load(const std::string& path, const lp::LoadOptions& options, lp::Scene* scene) {
+bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* scene) {
   try {
-    *scene = lp::LoadObj(path, options);
+    *scene = sc::LoadObj(path, options);
     return true;
   } catch (const nusselt::Error& e) {
     const std::string msg = e.what();
@@ -132,50 +135,44 @@ bool Load(const std::string& path, const lp::LoadOptions& options, lp::Scene* sc
   }
 }
 
-void CheckScene(const lp::Scene& s, const lp::LoadOptions& options, bool strict) {
-  for (const Vec3& v : s.vertices) Expect(Finite(v), "non-finite vertex accepted");
-  for (const lp::Material& m : s.materials) {
-    Expect(Finite(m.kd) && Finite(m.ke), "non-finite Kd or Ke accepted");
-    Expect(m.kd.x >= 0 && m.kd.y >= 0 && m.kd.z >= 0, "negative Kd accepted");
-    Expect(m.ke.x >= 0 && m.ke.y >= 0 && m.ke.z >= 0, "negative Ke accepted");
+void CheckScene(const sc::Scene& s, const std::string& path, const sc::LoadOptions& options,
+                bool strict) {
+  for (const sc::Material& m : s.materials) {
+    Expect(Finite(m.reflectance) && Finite(m.emission), "non-finite Kd or Ke accepted");
+    Expect(m.reflectance.x >= 0 && m.reflectance.y >= 0 && m.reflectance.z >= 0,
+           "negative Kd accepted");
+    Expect(m.reflectance.x <= 1 && m.reflectance.y <= 1 && m.reflectance.z <= 1,
+           "Kd above 1 accepted");
+    Expect(m.emission.x >= 0 && m.emission.y >= 0 && m.emission.z >= 0, "negative Ke accepted");
+    Expect(!m.where.file.empty() && m.where.line >= 1, "material " + m.name + ": no newmtl line");
   }
   for (std::size_t k = 0; k < s.faces.size(); ++k) {
-    const lp::Face& f = s.faces[k];
+    const sc::Face& f = s.faces[k];
     const std::string name = "face " + std::to_string(k) + ": ";
     Expect(f.vertices.size() >= 3, name + "fewer than 3 vertices");
-    Expect(f.vertex_indices.size() == f.vertices.size(), name + "index count");
-    for (std::size_t i = 0; i < f.vertices.size(); ++i) {
-      Expect(f.vertex_indices[i] < s.vertices.size(), name + "vertex index out of range");
-      Expect(s.vertices[f.vertex_indices[i]] == f.vertices[i], name + "vertex mismatch");
-    }
+    for (const Vec3& v : f.vertices) Expect(Finite(v), name + "non-finite vertex accepted");
     Expect(f.material >= -1 && f.material < static_cast<int>(s.materials.size()),
            name + "material index out of range");
-    Expect(f.line >= 1, name + "no line");
-    Expect(f.non_planarity >= 0.0 && std::isfinite(f.non_planarity), name + "non_planarity");
-    if (strict) {
-      Expect(f.non_planarity <= options.planarity_tolerance * (1 + 1e-12),
+    Expect(f.where.file == path && f.where.line >= 1, name + "no file and line");
+    if (strict && !nusselt::hemisphere::AnalyzeFace(f.vertices).planar) {
+      const double non_planarity = sc::MeasurePlanarity(f.vertices).relative();
+      Expect(non_planarity <= options.planarity_tolerance * (1 + 1e-12),
              name + "non-planar face accepted");
     }
-    // A face that visits a point twice is not a simple polygon and must be refused (scene.h;
-    // the loader accepted f 1 2 3 2 once: regressions/obj/repeated-vertices-accepted).
+    // A face that visits a point twice is not a simple polygon and must be refused (obj.h;
+    // regressions/obj/repeated-vertices-accepted).
     for (std::size_t i = 0; i < f.vertices.size(); ++i) {
       for (std::size_t j = i + 1; j < f.vertices.size(); ++j) {
         Expect(f.vertices[i] != f.vertices[j], name + "a repeated vertex was accepted");
-      }
-    }
-    if (options.triangulate) {
-      Expect(!f.triangles.empty(), name + "no triangles");
-      for (const auto& t : f.triangles) {
-        for (std::size_t i : t) Expect(i < f.vertices.size(), name + "triangle index out of range");
       }
     }
   }
 }
 
 // A point off every face plane: the bounding box centre moved by odd fractions of its size.
-Vec3 QueryPoint(const lp::Scene& s) {
+Vec3 QueryPoint(const sc::Scene& s) {
   Vec3 lo(HUGE_VAL), hi(-HUGE_VAL);
-  for (const lp::Face& f : s.faces) {
+  for (const sc::Face& f : s.faces) {
     for (const Vec3& v : f.vertices) {
       lo = glm::min(lo, v);
       hi = glm::max(hi, v);
@@ -189,7 +186,7 @@ Vec3 QueryPoint(const lp::Scene& s) {
     x = mid + o * glm::max(half, Vec3(1e-3 * (half.x + half.y + half.z)));
     if (!Finite(x)) continue;
     bool off = true;
-    for (const lp::Face& f : s.faces) {
+    for (const sc::Face& f : s.faces) {
       // x lies in the face's plane iff it is coplanar with every three consecutive vertices
       // (a planar face; for a non-planar one this is a sufficient test for "off").
       bool in_plane = true;
@@ -204,14 +201,14 @@ Vec3 QueryPoint(const lp::Scene& s) {
   return x;
 }
 
-void CheckIrradiance(const lp::Scene& s) {
+void CheckIrradiance(const sc::Scene& s) {
   if (s.faces.empty() || s.faces.size() > 64) return;
   const Vec3 x = QueryPoint(s);
   if (!Finite(x)) return;
   try {
-    const hs::ExactScene scene(lp::DirectFaces(s));
+    const sc::ExactScene scene(s, sc::DirectRadiosity(s));
     for (const Vec3& n : {Vec3(0.0, 0.0, 1.0), Vec3(0.3, -1.0, 0.2)}) {
-      const hs::PointIrradiance r = hs::Irradiance(scene, x, n);
+      const sc::PointIrradiance r = sc::Irradiance(scene, x, n);
       Expect(r.covered >= -1e-12 && r.covered <= 1.0 + 1e-12,
              "covered out of [0, 1]: " + std::to_string(r.covered));
       Expect(Finite(r.H), "H not finite");
@@ -224,11 +221,12 @@ void CheckIrradiance(const lp::Scene& s) {
   }
 }
 
-bool SameGeometry(const lp::Scene& a, const lp::Scene& b) {
-  if (a.faces.size() != b.faces.size() || a.vertices != b.vertices) return false;
+bool SameGeometry(const sc::Scene& a, const sc::Scene& b) {
+  if (a.faces.size() != b.faces.size()) return false;
   for (std::size_t k = 0; k < a.faces.size(); ++k) {
-    if (a.faces[k].vertex_indices != b.faces[k].vertex_indices) return false;
+    if (a.faces[k].vertices != b.faces[k].vertices) return false;
     if (a.faces[k].material != b.faces[k].material) return false;
+    if (a.faces[k].where.line != b.faces[k].where.line) return false;
   }
   return true;
 }
@@ -251,21 +249,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
 
   try {
-    const lp::LoadOptions strict;
-    lp::LoadOptions loose;
+    const sc::LoadOptions strict;
+    sc::LoadOptions loose;
     loose.allow_non_planar = true;
     loose.allow_missing_materials = true;
-    loose.triangulate = true;
-    lp::Scene a, b;
+    sc::Scene a, b;
     const bool ok_strict = Load(path, strict, &a);
     const bool ok_loose = Load(path, loose, &b);
     if (ok_strict) {
       Expect(ok_loose, "accepted by the default options, refused by the permissive ones");
       Expect(SameGeometry(a, b), "default and permissive options read different faces");
-      CheckScene(a, strict, true);
+      CheckScene(a, path, strict, true);
     }
     if (ok_loose) {
-      CheckScene(b, loose, false);
+      CheckScene(b, path, loose, false);
       CheckIrradiance(b);
     }
     if (ok_strict) CheckIrradiance(a);

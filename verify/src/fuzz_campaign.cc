@@ -141,10 +141,10 @@ FuzzCase Minimize(const FuzzCase& c, const std::string& check, double seconds) {
     }
     for (std::size_t i = 0; i < best.faces.size() && SecondsSince(t0) < seconds; ++i) {
       if (best.parallel_rectangles || (best.closed && best.faces[i].enclosure)) continue;
-      for (std::size_t j = best.faces[i].vertices.size(); j-- > 0;) {
-        if (best.faces[i].vertices.size() <= 3) break;
+      for (std::size_t j = best.faces[i].face.vertices.size(); j-- > 0;) {
+        if (best.faces[i].face.vertices.size() <= 3) break;
         FuzzCase k = best;
-        k.faces[i].vertices.erase(k.faces[i].vertices.begin() + static_cast<long>(j));
+        k.faces[i].face.vertices.erase(k.faces[i].face.vertices.begin() + static_cast<long>(j));
         if (still(k)) {
           best = std::move(k);
           progress = true;

@@ -73,7 +73,7 @@ nlohmann::ordered_json ToJson(const FuzzCase& c) {
   for (const FuzzFace& f : c.faces) {
     nlohmann::ordered_json q;
     nlohmann::ordered_json v = nlohmann::ordered_json::array();
-    for (const Vec3& p : f.vertices) v.push_back(VecJson(p));
+    for (const Vec3& p : f.face.vertices) v.push_back(VecJson(p));
     q["v"] = v;
     q["B"] = VecJson(f.radiosity);
     if (f.enclosure) q["enclosure"] = true;
@@ -109,7 +109,7 @@ FuzzCase FuzzCaseFromJson(const nlohmann::json& j) {
     }
     FuzzFace f;
     for (std::size_t k = 0; k < q["v"].size(); ++k) {
-      f.vertices.push_back(VecFromJson(q["v"][k], where + ".v[" + std::to_string(k) + "]"));
+      f.face.vertices.push_back(VecFromJson(q["v"][k], where + ".v[" + std::to_string(k) + "]"));
     }
     if (q.contains("B")) f.radiosity = VecFromJson(q["B"], where + ".B");
     f.enclosure = Field<bool>(q, "enclosure", false);

@@ -18,22 +18,30 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "nusselt/robust/predicates.h"
+#include "nusselt/scene/scene.h"
 
 namespace nusselt::verify {
 
 using robust::Vec3;
 
+// A scene face (scene::Face: only its vertices are used; no material) and what the campaign
+// needs besides.
 struct FuzzFace {
-  std::vector<Vec3> vertices;  // planar (up to the class's perturbations), counter-clockwise seen
-                               // from the front, as hemisphere::SceneFace
-  Vec3 radiosity{0.0};         // B (RGB); 0: occluder only
-  bool enclosure = false;      // part of the watertight room of a closed case (never removed by
-                               // the minimiser: the closed-scene invariant needs it)
+  FuzzFace() = default;
+  FuzzFace(std::vector<Vec3> vertices, Vec3 b, bool in_enclosure)
+      : face{std::move(vertices)}, radiosity(b), enclosure(in_enclosure) {}
+
+  scene::Face face;        // planar (up to the class's perturbations), counter-clockwise seen
+                           // from the front
+  Vec3 radiosity{0.0};     // B of the front side (RGB; the back sends 0); 0: occluder only
+  bool enclosure = false;  // part of the watertight room of a closed case (never removed by the
+                           // minimiser: the closed-scene invariant needs it)
 };
 
 struct FuzzCase {

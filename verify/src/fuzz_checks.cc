@@ -18,10 +18,10 @@
 #include "fuzz_reference.h"
 #include "nef_check.h"
 #include "nusselt/hemisphere/face_decomposition.h"
-#include "nusselt/hemisphere/irradiance.h"
 #include "nusselt/hemisphere/polygon_bsp.h"
 #include "nusselt/robust/constructions.h"
 #include "nusselt/robust/error.h"
+#include "nusselt/scene/exact_scene.h"
 #include "predicate_campaign.h"
 #include "rng.h"
 
@@ -66,15 +66,15 @@ struct Edge {
 
 std::vector<Vec3> Points(const FuzzCase& c) {
   std::vector<Vec3> p;
-  for (const FuzzFace& f : c.faces) p.insert(p.end(), f.vertices.begin(), f.vertices.end());
+  for (const FuzzFace& f : c.faces)
+    p.insert(p.end(), f.face.vertices.begin(), f.face.vertices.end());
   return p;
 }
 std::vector<Edge> Edges(const FuzzCase& c) {
   std::vector<Edge> e;
   for (const FuzzFace& f : c.faces) {
-    for (std::size_t i = 0; i < f.vertices.size(); ++i) {
-      e.push_back(Edge{f.vertices[i], f.vertices[(i + 1) % f.vertices.size()]});
-    }
+    const std::vector<Vec3>& v = f.face.vertices;
+    for (std::size_t i = 0; i < v.size(); ++i) e.push_back(Edge{v[i], v[(i + 1) % v.size()]});
   }
   return e;
 }
@@ -115,7 +115,8 @@ CheckResult CheckPredicates(const FuzzCase& c, const CheckOptions&) {
   ForSample(s, c.faces.size() * (pts.size() + 1), 24, [&](std::size_t i) {
     const FuzzFace& f = c.faces[i / (pts.size() + 1)];
     const std::size_t j = i % (pts.size() + 1);
-    const OrientCase k{f.vertices[0], f.vertices[1], f.vertices[2], j == pts.size() ? c.x : pts[j]};
+    const std::vector<Vec3>& v = f.face.vertices;
+    const OrientCase k{v[0], v[1], v[2], j == pts.size() ? c.x : pts[j]};
     compare("orient", CheckPredicateCase(k), Describe(k));
   });
   ForSample(s, pts.size(), 32, [&](std::size_t i) {
@@ -158,8 +159,8 @@ CheckResult CheckSplit(const FuzzCase& c, const CheckOptions&) {
   for (int tries = 0; tries < 64 && done < 4 && m >= 2; ++tries) {
     const std::size_t i = s.Next() % m, j = s.Next() % m;
     if (i == j) continue;
-    const std::vector<Vec3>& poly = c.faces[i].vertices;
-    const std::vector<Vec3>& pl = c.faces[j].vertices;
+    const std::vector<Vec3>& poly = c.faces[i].face.vertices;
+    const std::vector<Vec3>& pl = c.faces[j].face.vertices;
     bool pos = false, neg = false;
     for (const Vec3& v : poly) {
       const Sign o = robust::Orient(pl[0], pl[1], pl[2], v);
@@ -197,8 +198,8 @@ CheckResult CheckClipNef(const FuzzCase& c, const CheckOptions& options) {
   for (int tries = 0; tries < 16; ++tries) {
     const std::size_t i = s.Next() % m, j = s.Next() % m;
     if (i == j) continue;
-    auto a = ConvexClipPolygon(c.x, c.faces[i].vertices);
-    auto b = ConvexClipPolygon(c.x, c.faces[j].vertices);
+    auto a = ConvexClipPolygon(c.x, c.faces[i].face.vertices);
+    auto b = ConvexClipPolygon(c.x, c.faces[j].face.vertices);
     if (!a || !b) continue;
     a->clip_to_horizon = b->clip_to_horizon = true;
     ClipPair pair{c.x, c.n, *a, *b};
@@ -218,31 +219,54 @@ CheckResult CheckClipNef(const FuzzCase& c, const CheckOptions& options) {
 // ---------------------------------------------------------------------------------------------
 // visibility
 
-std::vector<hemisphere::SceneFace> SceneFaces(const FuzzCase& c) {
-  std::vector<hemisphere::SceneFace> faces;
-  for (std::size_t i = 0; i < c.faces.size(); ++i) {
-    faces.push_back(
-        hemisphere::SceneFace{c.faces[i].vertices, static_cast<int>(i), c.faces[i].radiosity});
+// The case's faces in some order: face j is c.faces[original[j]], with that face's index as its
+// rank (so that coplanar faces keep their order whatever the order given).
+struct OrderedFaces {
+  std::vector<scene::Face> faces;
+  std::vector<scene::SideRadiosity> radiosity;
+  std::vector<int> original;
+};
+
+OrderedFaces InOrder(const FuzzCase& c, std::vector<int> order) {
+  OrderedFaces o;
+  for (int k : order) {
+    const FuzzFace& f = c.faces[static_cast<std::size_t>(k)];
+    o.faces.push_back(f.face);
+    o.radiosity.push_back(scene::SideRadiosity{f.radiosity, Vec3(0.0)});
   }
-  return faces;
+  o.original = std::move(order);
+  return o;
+}
+OrderedFaces AsGiven(const FuzzCase& c) {
+  std::vector<int> order(c.faces.size());
+  std::iota(order.begin(), order.end(), 0);
+  return InOrder(c, std::move(order));
+}
+
+// Irradiance over the faces; fragments report the original face index.
+scene::PointIrradiance IrradianceOf(const OrderedFaces& o, const FuzzCase& c,
+                                    const scene::IrradianceOptions& options) {
+  const scene::ExactScene exact(o.faces, o.radiosity, o.original);
+  scene::PointIrradiance p = scene::Irradiance(exact, c.x, c.n, options);
+  for (scene::FaceFragment& f : p.fragments) f.face = o.original[static_cast<std::size_t>(f.face)];
+  return p;
 }
 
 using FragmentMap = std::map<std::pair<int, bool>, double>;
-FragmentMap Fragments(const hemisphere::PointIrradiance& p) {
+FragmentMap Fragments(const scene::PointIrradiance& p) {
   FragmentMap m;
-  for (const hemisphere::FaceFragment& f : p.fragments) m[{f.face, f.front}] += f.form_factor;
+  for (const scene::FaceFragment& f : p.fragments) m[{f.face, f.front}] += f.form_factor;
   return m;
 }
 
-void Invariants(CheckResult& r, const hemisphere::PointIrradiance& p, bool closed,
-                const char* run) {
+void Invariants(CheckResult& r, const scene::PointIrradiance& p, bool closed, const char* run) {
   const std::string tag = std::string(" (") + run + ")";
   ++r.comparisons;
   if (!(p.covered >= -kVisibilityTolerance && p.covered <= 1.0 + kVisibilityTolerance)) {
     Disagree(r, "covered = " + Num(p.covered) + " outside [0, 1]" + tag);
   }
   double sum = 0.0;
-  for (const hemisphere::FaceFragment& f : p.fragments) {
+  for (const scene::FaceFragment& f : p.fragments) {
     sum += f.form_factor;
     ++r.comparisons;
     if (!(f.form_factor >= -kVisibilityTolerance) || !(f.solid_angle >= -kVisibilityTolerance)) {
@@ -265,8 +289,8 @@ void Invariants(CheckResult& r, const hemisphere::PointIrradiance& p, bool close
 
 // The answers for two orders of the same faces: the same covered and per-face form factors to
 // 1e-12, the same H to 1e-12 relative (plus 1e-12 times the largest radiosity).
-void CompareOrders(CheckResult& r, const FuzzCase& c, const hemisphere::PointIrradiance& p1,
-                   const hemisphere::PointIrradiance& p2, const char* how) {
+void CompareOrders(CheckResult& r, const FuzzCase& c, const scene::PointIrradiance& p1,
+                   const scene::PointIrradiance& p2, const char* how) {
   const std::string after = std::string(" (given order vs ") + how + ")";
   ++r.comparisons;
   if (!(std::fabs(p1.covered - p2.covered) <= kVisibilityTolerance)) {
@@ -333,12 +357,12 @@ double SplitConditioning(const FuzzCase& c) {
   const auto inf_norm = [](const Vec3& v) {
     return std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
   };
-  // The exact planar convex pieces the scene is built from (irradiance.h): non-planar faces are
+  // The exact planar convex pieces the scene is built from (exact_scene.h): non-planar faces are
   // split into triangles there, and the BSP splits pieces by pieces' planes.
   std::vector<std::vector<Vec3>> pieces;
   for (const FuzzFace& f : c.faces) {
     try {
-      for (std::vector<Vec3>& q : hemisphere::ConvexPieces(f.vertices))
+      for (std::vector<Vec3>& q : hemisphere::ConvexPieces(f.face.vertices))
         pieces.push_back(std::move(q));
     } catch (const std::exception&) {
       // Visibility reports the face; nothing to estimate here.
@@ -409,12 +433,11 @@ CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
   r.name = "visibility";
   if (c.faces.empty()) return r;
   r.applied = true;
-  hemisphere::IrradianceOptions opt;
+  scene::IrradianceOptions opt;
   opt.want_fragments = true;
-  std::vector<hemisphere::SceneFace> faces = SceneFaces(c);
-  hemisphere::PointIrradiance p1, p2;
+  scene::PointIrradiance p1, p2;
   try {
-    p1 = hemisphere::Irradiance(hemisphere::ExactScene(faces), c.x, c.n, opt);
+    p1 = IrradianceOf(AsGiven(c), c, opt);
   } catch (const std::exception& e) {
     ++r.comparisons;
     Disagree(r, "Irradiance threw on a valid case: " + ErrorText(e));
@@ -428,22 +451,24 @@ CheckResult CheckVisibility(const FuzzCase& c, const CheckOptions&) {
   if (!compare_orders) ++r.skipped;
   SplitMixStream s = Stream(c, 0x73687566ULL);
   for (int variant = 0; variant < 2; ++variant) {
-    std::vector<hemisphere::SceneFace> other = faces;
+    std::vector<int> order(c.faces.size());
+    std::iota(order.begin(), order.end(), 0);
     if (variant == 0) {
-      std::reverse(other.begin(), other.end());
+      std::reverse(order.begin(), order.end());
     } else {
-      for (std::size_t i = other.size(); i > 1; --i) std::swap(other[i - 1], other[s.Next() % i]);
+      for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[s.Next() % i]);
     }
-    for (hemisphere::SceneFace& f : other) {
+    OrderedFaces other = InOrder(c, std::move(order));
+    for (scene::Face& f : other.faces) {
       const std::size_t k = variant == 0 ? 1 : s.Next() % f.vertices.size();
       // A face that is not exactly planar has no surface of its own: the scene triangulates it
-      // from its vertex list (irradiance.h), so rotating the list changes the geometry.
+      // from its vertex list (exact_scene.h), so rotating the list changes the geometry.
       if (!ExactlyPlanar(f.vertices)) continue;
       std::rotate(f.vertices.begin(), f.vertices.begin() + static_cast<long>(k), f.vertices.end());
     }
     const char* how = variant == 0 ? "reversed" : "shuffled";
     try {
-      p2 = hemisphere::Irradiance(hemisphere::ExactScene(other), c.x, c.n, opt);
+      p2 = IrradianceOf(other, c, opt);
     } catch (const std::exception& e) {
       ++r.comparisons;
       Disagree(r, std::string("Irradiance threw on the ") + how + " case: " + ErrorText(e));
@@ -476,7 +501,7 @@ CheckResult CheckLoneEmitter(const FuzzCase& c, const CheckOptions&) {
   int done = 0;
   for (int tries = 0; tries < 8 && done < 3 && m > 0; ++tries) {
     const std::size_t i = s.Next() % m;
-    const std::vector<Vec3>& v = c.faces[i].vertices;
+    const std::vector<Vec3>& v = c.faces[i].face.vertices;
     if (!ExactlyPlanar(v)) continue;
     LoneEmitterReference ref;
     try {
@@ -488,12 +513,13 @@ CheckResult CheckLoneEmitter(const FuzzCase& c, const CheckOptions&) {
     ++done;
     r.applied = true;
     const std::string face = "face " + std::to_string(i) + " alone: ";
-    hemisphere::PointIrradiance p;
+    scene::PointIrradiance p;
     try {
-      hemisphere::IrradianceOptions opt;
+      scene::IrradianceOptions opt;
       opt.want_fragments = true;
-      p = hemisphere::Irradiance(hemisphere::ExactScene({hemisphere::SceneFace{v, 0, Vec3(1.0)}}),
-                                 c.x, c.n, opt);
+      const std::vector<scene::Face> alone{scene::Face{v}};
+      const std::vector<scene::SideRadiosity> b{{Vec3(1.0), Vec3(0.0)}};
+      p = scene::Irradiance(scene::ExactScene(alone, b), c.x, c.n, opt);
     } catch (const std::exception& e) {
       ++r.comparisons;
       Disagree(r, face + "Irradiance threw: " + ErrorText(e));
@@ -502,7 +528,7 @@ CheckResult CheckLoneEmitter(const FuzzCase& c, const CheckOptions&) {
     const double perimeter = AngularPerimeter(c.x, v);
     double ff = 0.0, sa = 0.0;
     bool front = ref.front;
-    for (const hemisphere::FaceFragment& f : p.fragments) {
+    for (const scene::FaceFragment& f : p.fragments) {
       ff += f.form_factor;
       sa += f.solid_angle;
       front = f.front;
@@ -540,8 +566,8 @@ CheckResult CheckParallelRectangles(const FuzzCase& c, const CheckOptions&) {
   std::vector<std::vector<Vec3>> faces;
   double perimeter = 0.0;
   for (const FuzzFace& f : c.faces) {
-    faces.push_back(f.vertices);
-    perimeter += AngularPerimeter(c.x, f.vertices);
+    faces.push_back(f.face.vertices);
+    perimeter += AngularPerimeter(c.x, f.face.vertices);
   }
   std::string why_not;
   const std::optional<double> ref =
@@ -553,11 +579,10 @@ CheckResult CheckParallelRectangles(const FuzzCase& c, const CheckOptions&) {
   }
   double ours = 0.0;
   try {
-    hemisphere::IrradianceOptions opt;
+    scene::IrradianceOptions opt;
     opt.want_fragments = true;
-    const hemisphere::PointIrradiance p =
-        hemisphere::Irradiance(hemisphere::ExactScene(SceneFaces(c)), c.x, c.n, opt);
-    for (const hemisphere::FaceFragment& f : p.fragments) {
+    const scene::PointIrradiance p = IrradianceOf(AsGiven(c), c, opt);
+    for (const scene::FaceFragment& f : p.fragments) {
       if (f.face == static_cast<int>(c.emitter) && f.front) ours += f.form_factor;
     }
   } catch (const std::exception& e) {

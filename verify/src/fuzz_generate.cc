@@ -330,7 +330,7 @@ void MakeTouching(Rng& r, FuzzCase& c) {
         }
       }
       if (r.Chance(1, 2)) {
-        for (FuzzFace& q : c.faces) std::reverse(q.vertices.begin(), q.vertices.end());
+        for (FuzzFace& q : c.faces) std::reverse(q.face.vertices.begin(), q.face.vertices.end());
       }
       c.x = ViewpointNear(r, f, r.Chance(1, 6));
       c.n = RandomNormal(r, f.N());
@@ -570,7 +570,7 @@ void MakeScene(Rng& r, FuzzCase& c) {
   // A light: one ceiling cell emits.
   for (FuzzFace& f : c.faces) {
     bool ceiling = true;
-    for (const Vec3& p : f.vertices) ceiling &= p.z == room.z;
+    for (const Vec3& p : f.face.vertices) ceiling &= p.z == room.z;
     if (ceiling) {
       f.radiosity = Vec3(r.Int(1, 8), r.Int(1, 8), r.Int(1, 8));
       break;
@@ -688,7 +688,7 @@ void MakeNear(Rng& r, FuzzCase& c) {
   const int t = r.Int(0, 4);
   const auto all = [&](auto&& fn) {
     for (FuzzFace& f : c.faces) {
-      for (Vec3& p : f.vertices) p = fn(p);
+      for (Vec3& p : f.face.vertices) p = fn(p);
     }
   };
   if (t == 0 || t == 4) {  // ulps (after an exact scaling for t == 4)
@@ -713,9 +713,9 @@ void MakeNear(Rng& r, FuzzCase& c) {
     const double shrink = std::ldexp(1.0, -r.Int(10, 300));
     const double far = std::ldexp(1.0, r.Int(10, 300));
     for (FuzzFace& f : c.faces) {
-      const Vec3 a = c.x + far * (f.vertices[0] - c.x);
-      const Vec3 o = f.vertices[0];
-      for (Vec3& p : f.vertices) p = a + shrink * (p - o);
+      const Vec3 a = c.x + far * (f.face.vertices[0] - c.x);
+      const Vec3 o = f.face.vertices[0];
+      for (Vec3& p : f.face.vertices) p = a + shrink * (p - o);
     }
     c.closed = false;
     c.parallel_rectangles = false;
@@ -723,11 +723,11 @@ void MakeNear(Rng& r, FuzzCase& c) {
   } else {  // huge polygons close by: each face blown up about its vertex nearest to x
     const double grow = std::ldexp(1.0, r.Int(10, 600));
     for (FuzzFace& f : c.faces) {
-      Vec3 o = f.vertices[0];
-      for (const Vec3& p : f.vertices) {
+      Vec3 o = f.face.vertices[0];
+      for (const Vec3& p : f.face.vertices) {
         if (glm::dot(p - c.x, p - c.x) < glm::dot(o - c.x, o - c.x)) o = p;
       }
-      for (Vec3& p : f.vertices) p = o + grow * (p - o);
+      for (Vec3& p : f.face.vertices) p = o + grow * (p - o);
     }
     c.closed = false;
     c.parallel_rectangles = false;
@@ -745,7 +745,7 @@ FuzzCase Make(const char* cls, std::uint64_t tag, std::uint64_t seed, std::uint6
   fn(r, c);
   // Faces with fewer than three vertices never come out of the generators; drop any a
   // degenerate draw produced (e.g. collinear integer vectors) to keep the case valid.
-  std::erase_if(c.faces, [](const FuzzFace& f) { return f.vertices.size() < 3; });
+  std::erase_if(c.faces, [](const FuzzFace& f) { return f.face.vertices.size() < 3; });
   return c;
 }
 

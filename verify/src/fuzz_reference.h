@@ -1,5 +1,5 @@
 // verify/src/fuzz_reference.h — independent exact references for the irradiance fuzz campaign
-// (nusselt-verify fuzz): what hemisphere::Irradiance (irradiance.h) and the BSP's plane split
+// (nusselt-verify fuzz): what scene::Irradiance (exact_scene.h) and the BSP's plane split
 // (hemisphere::SplitByPlane, polygon_bsp.h) are compared against.
 //
 // Nothing here calls the hemisphere code under test (no FormFactor, no ClipToHemisphere, no
@@ -11,7 +11,7 @@
 //
 // The three references:
 //   1. ReferenceLoneEmitter: the form factor and solid angle of one convex planar polygon seen
-//      from x above its tangent plane (the one-face scene of irradiance.h), with the comparison
+//      from x above its tangent plane (the one-face scene of exact_scene.h), with the comparison
 //      rule LoneEmitterAgrees;
 //   2. ReferenceParallelRectangles: the form factor of an axis-aligned rectangle partly hidden by
 //      axis-aligned rectangles parallel to it (the closed form on an exact cell decomposition);
@@ -42,7 +42,7 @@ struct LoneEmitterReference {
 };
 
 // The polygon `polygon` (planar, convex, at least three vertices, counter-clockwise seen from its
-// front: a scene face of irradiance.h) seen from x with normal n (any length > 0). x must not lie
+// front: a scene face of exact_scene.h) seen from x with normal n (any length > 0). x must not lie
 // on the polygon. Computed:
 //   - front / edge_on from the exact sign of V . (x - polygon[0]), V = sum_i v_i x v_{i+1} the
 //     exact vector area (twice the area times the counter-clockwise unit normal);

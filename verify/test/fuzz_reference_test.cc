@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "nusselt/hemisphere/form_factor.h"
-#include "nusselt/hemisphere/irradiance.h"
 #include "nusselt/hemisphere/polygon_bsp.h"
 #include "nusselt/robust/error.h"
+#include "nusselt/scene/exact_scene.h"
 
 namespace nusselt::verify {
 namespace {
@@ -212,18 +212,17 @@ TEST(LoneEmitterReference, AgreesWithIrradianceOfOneFaceScenes) {
     std::vector<Vec3> tri{Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)),
                           Vec3(u(rng), u(rng), u(rng))};
     const LoneEmitterReference r = ReferenceLoneEmitter(x, n, tri);
-    std::vector<hemisphere::SceneFace> faces(1);
-    faces[0].vertices = tri;
-    faces[0].radiosity = Vec3(1.0);
-    const hemisphere::ExactScene scene(faces);
-    hemisphere::IrradianceOptions o;
+    const std::vector<scene::Face> faces{scene::Face{tri}};
+    const std::vector<scene::SideRadiosity> b{{Vec3(1.0), Vec3(0.0)}};
+    const scene::ExactScene exact(faces, b);
+    scene::IrradianceOptions o;
     o.want_fragments = true;
-    const hemisphere::PointIrradiance h = hemisphere::Irradiance(scene, x, n, o);
+    const scene::PointIrradiance h = scene::Irradiance(exact, x, n, o);
     std::string why;
     EXPECT_TRUE(LoneEmitterAgrees(h.H.x, r.front ? r.form_factor : 0.0, &why))
         << why << " case " << c;
     double ff = 0.0, omega = 0.0;
-    for (const hemisphere::FaceFragment& f : h.fragments) {
+    for (const scene::FaceFragment& f : h.fragments) {
       EXPECT_EQ(f.front, r.front) << "case " << c;
       ff += f.form_factor, omega += f.solid_angle;
     }
@@ -382,16 +381,14 @@ TEST(ParallelRectanglesReference, AgreesWithIrradiance) {
   for (const Faces& f : configs) {
     const std::optional<double> r = Parallel(f);
     ASSERT_TRUE(r);
-    std::vector<hemisphere::SceneFace> faces;
+    std::vector<scene::Face> faces;
+    std::vector<scene::SideRadiosity> b;
     for (std::size_t i = 0; i < f.size(); ++i) {
-      hemisphere::SceneFace s;
-      s.vertices = f[i];
-      s.id = static_cast<int>(i);
-      s.radiosity = Vec3(i == 0 ? 1.0 : 0.0);
-      faces.push_back(s);
+      faces.push_back(scene::Face{f[i]});
+      b.push_back({Vec3(i == 0 ? 1.0 : 0.0), Vec3(0.0)});
     }
-    const hemisphere::ExactScene scene(faces);
-    const hemisphere::PointIrradiance h = hemisphere::Irradiance(scene, Vec3(0.0), Vec3(0, 0, 1));
+    const scene::ExactScene exact(faces, b);
+    const scene::PointIrradiance h = scene::Irradiance(exact, Vec3(0.0), Vec3(0, 0, 1));
     std::string why;
     EXPECT_TRUE(LoneEmitterAgrees(h.H.x, *r, &why)) << why;
   }

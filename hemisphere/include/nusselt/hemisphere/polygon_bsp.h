@@ -29,9 +29,12 @@ namespace nusselt::hemisphere {
 
 using robust::Vec3;
 
+// A convex planar piece of a scene face (scene::Face, cut by face_decomposition.h and by the
+// BSP's own splits), not a face type: the scene model lives in scene/, and this layer sees only
+// such pieces and the id of the face they came from.
 struct ScenePolygon {
   std::vector<Vec3> vertices;  // convex, planar, counter-clockwise seen from the front
-  int id;                      // caller's id (e.g. the OBJ face index), kept by every piece
+  int id;                      // the face's id (ExactScene: its index), kept by every piece
   // Tie-break between pieces in the same plane, which have no front-to-back order of their own
   // (a rug on a floor, two overlapping coplanar patches): FrontToBack visits the coplanar pieces
   // of a plane in increasing rank (equal ranks in build order), so the lower rank is in front.

@@ -5,9 +5,10 @@
 //   LoadScene("scene.xml", options)            Mitsuba 0.5/0.6 or 3.x scene XML (mitsuba.h)
 //   LoadScene("builtin:living-room", options)  a built-in scene (builtin.h)
 //
-// Every reader validates each face by the same rules (obj.h) and reports bad input as
+// Every reader validates each face by the same rules (validate.h) and reports bad input as
 // nusselt::Error kBadFile with "FILE:LINE: reason" (faces also "face K"), never a crash or a
-// silently wrong scene. Warnings (Scene::warnings) never change the geometry.
+// silently wrong scene. Warnings (Scene::warnings) never change the geometry. After reading,
+// every entry point applies the material options (ApplyMaterialOptions), whatever the format.
 #pragma once
 
 #include <cstddef>
@@ -18,9 +19,10 @@
 
 namespace nusselt::scene {
 
-// Makes the material called `material` emit `emission` (W m^-2 per channel) from its faces'
-// front sides, replacing what the file says (for scenes whose lights carry no emission, such as
-// cornell-box-mm's `Ka`-only light). Naming a material the scene does not have is an error.
+// Makes the material called `material` emit `emission` (W m^-2 per channel, finite, >= 0) from
+// its faces' front sides, replacing what the file says (for scenes whose lights carry no
+// emission, such as cornell-box-mm's `Ka`-only light). Every material of that name is changed.
+// Naming a material the scene does not have is an error.
 struct EmitterOverride {
   std::string material;
   Vec3 emission{0.0};
@@ -44,10 +46,19 @@ struct LoadOptions {
   std::vector<EmitterOverride> emitters;
 };
 
-// Reads the scene `source`: "builtin:NAME" (builtin.h), a file ending in .obj (obj.h) or .xml
-// (mitsuba.h). Throws nusselt::Error kBadFile for unreadable or malformed input (a folder, a
-// missing file, an unknown extension), kBadOption for a bad option value or an unknown built-in
-// name (the message lists the known ones).
+// Reads the scene `source`: "builtin:NAME" (builtin.h), or a file whose extension (any case) is
+// .obj (obj.h) or .xml (mitsuba.h); then ApplyMaterialOptions. Scene::source is `source` as
+// given. Throws nusselt::Error
+// - kBadFile for unreadable or malformed input: the reader's errors, a folder, a file without
+//   an extension or with an unknown one (the message names the path and the formats known);
+// - kBadOption for a planarity tolerance that is not finite and positive, an unknown built-in
+//   name (the message lists the known ones), or a bad emitter override (ApplyMaterialOptions).
 Scene LoadScene(const std::string& source, const LoadOptions& options = {});
+
+// Applies options.two_sided (every material becomes two-sided; faces without a material stay
+// black and one-sided) and then options.emitters, in order. Throws nusselt::Error kBadOption for
+// an override naming no material of the scene (the message lists the scene's material names)
+// or with a non-finite or negative emission; `scene` is then unchanged.
+void ApplyMaterialOptions(Scene& scene, const LoadOptions& options);
 
 }  // namespace nusselt::scene

@@ -44,13 +44,13 @@ struct Material {
   Vec3 reflectance{0.0};   // diffuse rho per channel, each in [0, 1]
   Vec3 emission{0.0};      // E per channel, >= 0, emitted by the front side (W m^-2)
   bool two_sided = false;  // the back side reflects too (with the same rho); see the file comment
-  SourceLocation where;    // MTL `newmtl` line, XML element
+  SourceLocation where{};  // MTL `newmtl` line, XML element
 };
 
 struct Face {
   std::vector<Vec3> vertices;  // simple, planar, counter-clockwise seen from the front
   int material = -1;           // index into Scene::materials; -1: black and one-sided
-  SourceLocation where;        // OBJ `f` line, XML shape element
+  SourceLocation where{};      // OBJ `f` line, XML shape element
 };
 
 // A pinhole camera. The image plane is perpendicular to the view direction look_at - eye; `up`

@@ -1,5 +1,5 @@
-// localpass/src/obj_loader.cc — LoadObj: tinyobjloader for the structure, a validation pass over
-// the same bytes for line-accurate errors and correctly rounded coordinates.
+// scene/src/obj_loader.cc — LoadObj (obj.h): tinyobjloader for the structure, a validation pass
+// over the same bytes for line-accurate errors and correctly rounded coordinates.
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -18,30 +18,18 @@
 #include <tuple>
 #include <utility>
 
-#include "nusselt/hemisphere/face_decomposition.h"
-#include "nusselt/localpass/scene.h"
 #include "nusselt/robust/error.h"
+#include "nusselt/scene/obj.h"
+#include "nusselt/scene/validate.h"
+#include "readers.h"
 
-namespace nusselt::localpass {
+namespace nusselt::scene {
 namespace {
 
 namespace fs = std::filesystem;
 
 // tinyobjloader stores a face's vertex count in an unsigned char.
 constexpr std::size_t kMaxFaceVertices = 255;
-
-std::string Reason(const Error& e) {
-  const std::string what = e.what();
-  const std::string prefix = std::string(ErrorCodeName(e.code())) + ": ";
-  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
 
 // Whitespace-separated tokens (space and tab, as tinyobjloader), up to a token starting a comment.
 std::vector<std::string_view> Tokens(std::string_view s) {
@@ -103,7 +91,32 @@ std::string ParseDouble(std::string_view tok, double& v) {
   return {};
 }
 
-// What the validation pass finds (see scene.h).
+// The file names of a `mtllib` line, as tinyobjloader reads them: the rest of the line, split at
+// spaces, '\\' escaping a space, up to a name starting a comment.
+std::vector<std::string> MtllibNames(std::string_view text) {
+  const std::size_t at = text.find("mtllib") + 6;
+  std::vector<std::string> names;
+  std::string cur;
+  bool escape = false;
+  for (std::size_t i = at; i <= text.size(); ++i) {
+    const char c = i < text.size() ? text[i] : ' ';
+    if (escape) {
+      cur += c;
+      escape = false;
+    } else if (c == '\\') {
+      escape = true;
+    } else if (c == ' ' || c == '\t') {
+      if (!cur.empty() && cur[0] == '#') break;
+      if (!cur.empty()) names.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return names;
+}
+
+// What the validation pass finds (see obj.h).
 struct ScanFace {
   int line = 0;
   std::vector<std::size_t> v;  // 0-based vertex indices
@@ -165,15 +178,7 @@ class Scanner {
     }
     const std::string_view key = t[0];
     if (key == "v") {
-      const std::size_t m = t.size() - 1;
-      if (m != 3 && m != 4 && m != 6 && m != 7) {
-        Fail(line,
-             "malformed vertex: expected x y z [w] [r g b], got " + std::to_string(m) + " values");
-      }
-      Vec3 p;
-      for (int k = 0; k < 3; ++k) p[k] = Number(t[1 + k], line, "vertex");
-      for (std::size_t k = 4; k <= m; ++k) Number(t[k], line, "vertex");
-      scan_.vertices.push_back(p);
+      Vertex(t, line);
     } else if (key == "vn" || key == "vt" || key == "vp") {
       if (t.size() < 2 || t.size() > 4) Fail(line, "malformed '" + std::string(key) + "'");
       for (std::size_t k = 1; k < t.size(); ++k) Number(t[k], line, "vn/vt/vp");
@@ -183,26 +188,7 @@ class Scanner {
       if (t.size() < 2) Fail(line, "usemtl without a material name");
       scan_.usemtls.emplace_back(line, std::string(t[1]));
     } else if (key == "mtllib") {
-      // As tinyobjloader: the rest of the line, split at spaces, '\' escaping a space.
-      const std::size_t at = text.find("mtllib") + 6;
-      std::vector<std::string> names;
-      std::string cur;
-      bool escape = false;
-      for (std::size_t i = at; i <= text.size(); ++i) {
-        const char c = i < text.size() ? text[i] : ' ';
-        if (escape) {
-          cur += c;
-          escape = false;
-        } else if (c == '\\') {
-          escape = true;
-        } else if (c == ' ' || c == '\t') {
-          if (!cur.empty() && cur[0] == '#') break;
-          if (!cur.empty()) names.push_back(cur);
-          cur.clear();
-        } else {
-          cur += c;
-        }
-      }
+      std::vector<std::string> names = MtllibNames(text);
       if (names.empty()) Fail(line, "mtllib without a file name");
       scan_.mtllibs.emplace_back(line, std::move(names));
     } else if (key == "o" || key == "g" || key == "s" || key == "l" || key == "p" || key == "t" ||
@@ -222,6 +208,18 @@ class Scanner {
     } else {
       Fail(line, "unknown statement '" + std::string(key) + "'");
     }
+  }
+
+  void Vertex(const std::vector<std::string_view>& t, int line) {
+    const std::size_t m = t.size() - 1;
+    if (m != 3 && m != 4 && m != 6 && m != 7) {
+      Fail(line,
+           "malformed vertex: expected x y z [w] [r g b], got " + std::to_string(m) + " values");
+    }
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = Number(t[1 + k], line, "vertex");
+    for (std::size_t k = 4; k <= m; ++k) Number(t[k], line, "vertex");
+    scan_.vertices.push_back(p);
   }
 
   void Face(const std::vector<std::string_view>& t, int line) {
@@ -274,7 +272,7 @@ class MtlReader : public tinyobj::MaterialReader {
   struct Scanned {
     std::string name;
     Vec3 kd{0.0}, ke{0.0};
-    std::string file;
+    SourceLocation where;  // the newmtl line
   };
 
   explicit MtlReader(fs::path dir) : dir_(std::move(dir)) {}
@@ -295,7 +293,9 @@ class MtlReader : public tinyobj::MaterialReader {
       text.append(l);
       text += '\n';
     });
-    Scan(p.string(), text);
+    ForEachLine(text, [&](std::string_view l, int line) {
+      if (error_.empty()) ScanLine(p.string(), l, line);
+    });
     std::istringstream stream(text);
     tinyobj::LoadMtl(map, materials, &stream, warn, err);
     loaded_.insert(name);
@@ -310,51 +310,52 @@ class MtlReader : public tinyobj::MaterialReader {
   const std::vector<Scanned>& scanned() const { return scanned_; }
 
  private:
-  void Scan(const std::string& file, const std::string& text) {
-    ForEachLine(text, [&](std::string_view l, int line) {
-      if (!error_.empty()) return;
-      std::vector<std::string_view> t = Tokens(l);
-      if (t.empty()) return;
-      if (t[0] == "newmtl" && t.size() >= 2) {
-        // As tinyobjloader: the name is the rest of the line.
-        const std::size_t at = l.find("newmtl") + 6;
-        std::string_view n = l.substr(at);
-        while (!n.empty() && (n.front() == ' ' || n.front() == '\t')) n.remove_prefix(1);
-        scanned_.push_back(Scanned{std::string(n), Vec3(0.0), Vec3(0.0), file});
+  // One MTL line: starts a material (newmtl) or reads its Kd / Ke; sets error_ on bad input.
+  void ScanLine(const std::string& file, std::string_view l, int line) {
+    std::vector<std::string_view> t = Tokens(l);
+    if (t.empty()) return;
+    if (t[0] == "newmtl" && t.size() >= 2) {
+      // As tinyobjloader: the name is the rest of the line.
+      std::string_view n = l.substr(l.find("newmtl") + 6);
+      while (!n.empty() && (n.front() == ' ' || n.front() == '\t')) n.remove_prefix(1);
+      scanned_.push_back(Scanned{std::string(n), Vec3(0.0), Vec3(0.0), SourceLocation{file, line}});
+      return;
+    }
+    const std::string where = file + ":" + std::to_string(line) + ": " + std::string(t[0]) + ": ";
+    if (scanned_.empty() && t[0][0] != '#') {
+      // tinyobjloader starts an unnamed material for it, which no usemtl can name.
+      error_ = file + ":" + std::to_string(line) + ": '" + std::string(t[0]) +
+               "' before the first newmtl (it belongs to no material)";
+      return;
+    }
+    if (t[0] != "Kd" && t[0] != "Ke") return;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i][0] == '#') t.resize(i);
+    }
+    if (t.size() != 2 && t.size() != 4) {
+      error_ = where + "expected r [g b]" +
+               (t.size() > 1 && (t[1] == "spectral" || t[1] == "xyz")
+                    ? " ('" + std::string(t[1]) + "' colours are not supported)"
+                    : "");
+      return;
+    }
+    Vec3 c;
+    for (int k = 0; k < 3; ++k) {
+      const std::string why = ParseDouble(t[t.size() == 2 ? 1 : 1 + k], c[k]);
+      if (!why.empty()) {
+        error_ = where + why;
         return;
       }
-      if (scanned_.empty() && t[0][0] != '#') {
-        // tinyobjloader starts an unnamed material for it, which no usemtl can name.
-        error_ = file + ":" + std::to_string(line) + ": '" + std::string(t[0]) +
-                 "' before the first newmtl (it belongs to no material)";
-        return;
-      }
-      if (t[0] != "Kd" && t[0] != "Ke") return;
-      const std::string where = file + ":" + std::to_string(line) + ": " + std::string(t[0]) + ": ";
-      for (std::size_t i = 1; i < t.size(); ++i) {
-        if (t[i][0] == '#') t.resize(i);
-      }
-      if (t.size() != 2 && t.size() != 4) {
-        error_ = where + "expected r [g b]" +
-                 (t.size() > 1 && (t[1] == "spectral" || t[1] == "xyz")
-                      ? " ('" + std::string(t[1]) + "' colours are not supported)"
-                      : "");
-        return;
-      }
-      Vec3 c;
-      for (int k = 0; k < 3; ++k) {
-        const std::string why = ParseDouble(t[t.size() == 2 ? 1 : 1 + k], c[k]);
-        if (!why.empty()) {
-          error_ = where + why;
-          return;
-        }
-      }
-      if (c.x < 0 || c.y < 0 || c.z < 0) {
-        error_ = where + "negative value (Kd and Ke must be non-negative)";
-        return;
-      }
-      (t[0] == "Kd" ? scanned_.back().kd : scanned_.back().ke) = c;
-    });
+    }
+    if (c.x < 0 || c.y < 0 || c.z < 0) {
+      error_ = where + "negative value (Kd and Ke must be non-negative)";
+      return;
+    }
+    if (t[0] == "Kd" && (c.x > 1 || c.y > 1 || c.z > 1)) {
+      error_ = where + "value above 1 (a diffuse reflectance is in [0, 1])";
+      return;
+    }
+    (t[0] == "Kd" ? scanned_.back().kd : scanned_.back().ke) = c;
   }
 
   fs::path dir_;
@@ -364,116 +365,85 @@ class MtlReader : public tinyobj::MaterialReader {
   std::string error_;
 };
 
-// Distance of the farthest vertex from the plane through the centroid with the Newell normal,
-// and the face's diameter (measurements for the tolerance test, not decisions of topology).
-std::pair<double, double> Planarity(const std::vector<Vec3>& v, std::size_t* worst) {
-  Vec3 c(0.0);
-  for (const Vec3& p : v) c += p;
-  c /= static_cast<double>(v.size());
-  Vec3 n(0.0);
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const Vec3 a = v[i] - c, b = v[(i + 1) % v.size()] - c;
-    n += Vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+// The whole file, without a UTF-8 byte order mark.
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw Error(ErrorCode::kBadFile, path + ": cannot open the file (" +
+                                         std::error_code(errno, std::generic_category()).message() +
+                                         ")");
   }
-  const double nl = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-  double dev = 0.0, diameter = 0.0;
-  *worst = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const Vec3 d = v[i] - c;
-    const double di = nl > 0.0 ? std::fabs(n.x * d.x + n.y * d.y + n.z * d.z) / nl : 0.0;
-    if (di > dev) {
-      dev = di;
-      *worst = i;
-    }
-    for (std::size_t j = i + 1; j < v.size(); ++j) {
-      const Vec3 e = v[j] - v[i];
-      diameter = std::max(diameter, std::sqrt(e.x * e.x + e.y * e.y + e.z * e.z));
-    }
-  }
-  return {dev, diameter};
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw Error(ErrorCode::kBadFile, path + ": read error");
+  std::string text = s.str();
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return text;
 }
 
-}  // namespace
-
-std::size_t Scene::EmitterCount() const {
-  std::size_t n = 0;
-  for (const Face& f : faces) {
-    const Vec3 e = Emission(f);
-    n += (e.x > 0.0 || e.y > 0.0 || e.z > 0.0) ? 1 : 0;
-  }
-  return n;
-}
-
-Scene LoadObj(const std::string& path, const LoadOptions& options) {
-  if (!(options.planarity_tolerance > 0.0) || !std::isfinite(options.planarity_tolerance)) {
-    throw Error(ErrorCode::kBadOption, "planarity tolerance must be finite and positive");
-  }
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      throw Error(ErrorCode::kBadFile,
-                  path + ": cannot open the file (" +
-                      std::error_code(errno, std::generic_category()).message() + ")");
-    }
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw Error(ErrorCode::kBadFile, path + ": read error");
-    text = s.str();
-  }
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 byte order mark
-
-  Scene scene;
-  scene.path = path;
-  Scan scan = Scanner(path).Run(text);
-  scene.warnings = std::move(scan.warnings);
-
-  // tinyobjloader on the same bytes: faces, their materials, the MTL files.
-  tinyobj::attrib_t attrib;
+// What tinyobjloader reads from the same bytes.
+struct TinyObj {
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
+};
+
+// Runs tinyobjloader on `text` (MTL files through `reader`); its warnings, except those about
+// missing materials (reported with their lines by CheckMaterialReferences), go to `warnings`.
+TinyObj RunTinyObj(const std::string& path, const std::string& text, MtlReader& reader,
+                   std::vector<std::string>& warnings) {
+  TinyObj out;
+  tinyobj::attrib_t attrib;
   std::string warn, err;
   std::istringstream stream(text);
-  MtlReader reader(fs::path(path).parent_path());
-  const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &reader,
-                                   /*triangulate=*/false, /*default_vcols_fallback=*/false);
+  const bool ok = tinyobj::LoadObj(&attrib, &out.shapes, &out.materials, &warn, &err, &stream,
+                                   &reader, /*triangulate=*/false,
+                                   /*default_vcols_fallback=*/false);
   if (!ok || !err.empty()) {
     std::string e = err;
     while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) e.pop_back();
     throw Error(ErrorCode::kBadFile, path + ": tinyobjloader: " + (e.empty() ? "failed" : e));
   }
-  {
-    std::istringstream w(warn);
-    std::string l;
-    while (std::getline(w, l)) {
-      // Missing material files and names are reported below, with their lines.
-      if (l.empty() || l == "." || l.find("not found") != std::string::npos ||
-          l.find("Failed to load material file") != std::string::npos) {
-        continue;
-      }
-      scene.warnings.push_back(path + ": tinyobjloader: " + l);
+  std::istringstream w(warn);
+  std::string l;
+  while (std::getline(w, l)) {
+    if (l.empty() || l == "." || l.find("not found") != std::string::npos ||
+        l.find("Failed to load material file") != std::string::npos) {
+      continue;
     }
+    warnings.push_back(path + ": tinyobjloader: " + l);
   }
+  return out;
+}
 
-  // Materials: tinyobjloader's list (and its face assignment), with Kd / Ke as read by the
-  // reader.
+// The scene's materials: tinyobjloader's list (whose indices its faces use), with Kd / Ke and
+// the newmtl line as read by the reader. Returns the index of each name (the first one wins).
+std::map<std::string, int> CollectMaterials(const std::string& path, const TinyObj& tiny,
+                                            const MtlReader& reader, Scene& scene) {
   if (!reader.error().empty()) throw Error(ErrorCode::kBadFile, reader.error());
-  if (reader.scanned().size() != materials.size()) {
+  if (reader.scanned().size() != tiny.materials.size()) {
     throw Error(ErrorCode::kBadFile,
-                path + ": internal: tinyobjloader read " + std::to_string(materials.size()) +
+                path + ": internal: tinyobjloader read " + std::to_string(tiny.materials.size()) +
                     " materials, the validation pass " + std::to_string(reader.scanned().size()));
   }
   std::map<std::string, int> by_name;
-  for (std::size_t i = 0; i < materials.size(); ++i) {
+  for (std::size_t i = 0; i < tiny.materials.size(); ++i) {
     const MtlReader::Scanned& m = reader.scanned()[i];
-    if (m.name != materials[i].name) {
-      throw Error(ErrorCode::kBadFile, m.file + ": internal: tinyobjloader read material '" +
-                                           materials[i].name + "', the validation pass '" + m.name +
-                                           "'");
+    if (m.name != tiny.materials[i].name) {
+      throw Error(ErrorCode::kBadFile, m.where.file + ": internal: tinyobjloader read material '" +
+                                           tiny.materials[i].name + "', the validation pass '" +
+                                           m.name + "'");
     }
-    by_name.emplace(m.name, static_cast<int>(scene.materials.size()));  // first one wins
-    scene.materials.push_back(Material{m.name, m.kd, m.ke});
+    by_name.emplace(m.name, static_cast<int>(scene.materials.size()));
+    scene.materials.push_back(Material{m.name, m.kd, m.ke, false, m.where});
   }
+  return by_name;
+}
+
+// Every mtllib line found one of its files, every usemtl names a loaded material: else an error
+// with the line, or under allow_missing_materials a warning (the faces get material -1).
+void CheckMaterialReferences(const std::string& path, const Scan& scan, const MtlReader& reader,
+                             const std::map<std::string, int>& by_name, const LoadOptions& options,
+                             Scene& scene) {
   const auto missing = [&](int line, const std::string& why) {
     const std::string msg = path + ":" + std::to_string(line) + ": " + why;
     if (!options.allow_missing_materials) throw Error(ErrorCode::kBadFile, msg);
@@ -498,15 +468,17 @@ Scene LoadObj(const std::string& path, const LoadOptions& options) {
                                            : "the material libraries (" + libraries + ")"));
     }
   }
+}
 
-  // Faces, cross-checked against tinyobjloader's.
-  scene.vertices = scan.vertices;
-  std::size_t k = 0;
+// The faces, with the validation pass's coordinates and lines and tinyobjloader's materials,
+// after checking that both read the same vertex references.
+void BuildFaces(const std::string& path, const Scan& scan, const TinyObj& tiny, Scene& scene) {
   const auto disagree = [&](const std::string& what) {
     throw Error(ErrorCode::kBadFile,
                 path + ": internal: tinyobjloader and the validation pass disagree (" + what + ")");
   };
-  for (const tinyobj::shape_t& shape : shapes) {
+  std::size_t k = 0;
+  for (const tinyobj::shape_t& shape : tiny.shapes) {
     std::size_t offset = 0;
     for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f, ++k) {
       const std::size_t m = shape.mesh.num_face_vertices[f];
@@ -520,81 +492,44 @@ Scene LoadObj(const std::string& path, const LoadOptions& options) {
       }
       offset += m;
       Face face;
-      face.line = scan.faces[k].line;
-      face.vertex_indices = scan.faces[k].v;
-      for (std::size_t i : face.vertex_indices) face.vertices.push_back(scan.vertices[i]);
+      face.where = SourceLocation{path, scan.faces[k].line};
+      for (std::size_t i : scan.faces[k].v) face.vertices.push_back(scan.vertices[i]);
       const int mat = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
       face.material = mat >= 0 && mat < static_cast<int>(scene.materials.size()) ? mat : -1;
       scene.faces.push_back(std::move(face));
     }
   }
   if (k != scan.faces.size()) disagree("face count");
+}
 
-  // Geometry of each face.
-  for (std::size_t id = 0; id < scene.faces.size(); ++id) {
-    Face& f = scene.faces[id];
-    const std::string where =
-        path + ":" + std::to_string(f.line) + ": face " + std::to_string(id) + ": ";
-    std::set<std::tuple<double, double, double>> distinct;
-    for (const Vec3& p : f.vertices) distinct.emplace(p.x, p.y, p.z);
-    if (distinct.size() < 3) {
-      throw Error(ErrorCode::kBadFile, where + "fewer than 3 distinct vertices");
-    }
-    if (distinct.size() != f.vertices.size()) {
-      // A polygon that visits a point twice (f 1 2 3 2, or a repeated corner) is not simple.
-      for (std::size_t i = 0; i < f.vertices.size(); ++i) {
-        for (std::size_t j = i + 1; j < f.vertices.size(); ++j) {
-          if (f.vertices[i] == f.vertices[j]) {
-            throw Error(ErrorCode::kBadFile, where + "not a simple polygon: its vertices " +
-                                                 std::to_string(i + 1) + " and " +
-                                                 std::to_string(j + 1) + " are the same point");
-          }
-        }
-      }
-    }
-    const hemisphere::FaceShape shape = hemisphere::AnalyzeFace(f.vertices);
-    if (shape.degenerate) {
-      throw Error(ErrorCode::kBadFile, where + "zero area (all vertices are collinear)");
-    }
-    if (!shape.planar) {
-      std::size_t worst = 0;
-      const auto [dev, diameter] = Planarity(f.vertices, &worst);
-      f.non_planarity = diameter > 0.0 ? dev / diameter : 0.0;
-      if (dev > options.planarity_tolerance * diameter) {
-        const std::string msg = where + "not planar: vertex " + std::to_string(worst) + " is " +
-                                Num(dev) + " from the face's plane, " + Num(f.non_planarity) +
-                                " of its diameter " + Num(diameter) + " (tolerance " +
-                                Num(options.planarity_tolerance) + ")";
-        if (!options.allow_non_planar) throw Error(ErrorCode::kBadFile, msg);
-        scene.warnings.push_back(msg + "; split into triangles");
-      }
-    }
-    try {
-      (void)hemisphere::ConvexPieces(f.vertices);
-      if (options.triangulate) f.triangles = hemisphere::TriangulateFace(f.vertices);
-    } catch (const Error& e) {
-      throw Error(ErrorCode::kBadFile, where + Reason(e));
-    }
+}  // namespace
+
+namespace internal {
+
+Scene ReadObj(const std::string& path, const LoadOptions& options) {
+  CheckLoadOptions(options);
+  const std::string text = ReadText(path);
+  Scene scene;
+  scene.source = path;
+  Scan scan = Scanner(path).Run(text);
+  scene.warnings = std::move(scan.warnings);
+  MtlReader reader(fs::path(path).parent_path());
+  const TinyObj tiny = RunTinyObj(path, text, reader, scene.warnings);
+  const std::map<std::string, int> by_name = CollectMaterials(path, tiny, reader, scene);
+  CheckMaterialReferences(path, scan, reader, by_name, options, scene);
+  BuildFaces(path, scan, tiny, scene);
+  for (std::size_t k = 0; k < scene.faces.size(); ++k) {
+    ValidateFace(scene.faces[k], k, options, scene.warnings);
   }
   return scene;
 }
 
-std::vector<hemisphere::SceneFace> DirectFaces(const Scene& scene) {
-  std::vector<hemisphere::SceneFace> out;
-  out.reserve(scene.faces.size());
-  for (std::size_t id = 0; id < scene.faces.size(); ++id) {
-    const Face& f = scene.faces[id];
-    const Vec3 b = scene.Emission(f);
-    if (f.triangles.empty()) {
-      out.push_back(hemisphere::SceneFace{f.vertices, static_cast<int>(id), b});
-    } else {
-      for (const auto& t : f.triangles) {
-        out.push_back(hemisphere::SceneFace{
-            {f.vertices[t[0]], f.vertices[t[1]], f.vertices[t[2]]}, static_cast<int>(id), b});
-      }
-    }
-  }
-  return out;
+}  // namespace internal
+
+Scene LoadObj(const std::string& path, const LoadOptions& options) {
+  Scene scene = internal::ReadObj(path, options);
+  ApplyMaterialOptions(scene, options);
+  return scene;
 }
 
-}  // namespace nusselt::localpass
+}  // namespace nusselt::scene

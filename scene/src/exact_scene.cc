@@ -1,5 +1,5 @@
-// hemisphere/src/irradiance.cc
-#include "nusselt/hemisphere/irradiance.h"
+// scene/src/exact_scene.cc — ExactScene and the brute-force Irradiance (exact_scene.h).
+#include "nusselt/scene/exact_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,10 @@
 #include "nusselt/hemisphere/projection.h"
 #include "nusselt/robust/error.h"
 
-namespace nusselt::hemisphere {
+namespace nusselt::scene {
 namespace {
+
+using hemisphere::ScenePolygon;
 
 // The message of e without its leading code name ("bad-file: ").
 std::string Reason(const Error& e) {
@@ -41,36 +43,57 @@ class CompensatedSum {
   double sum_ = 0.0, comp_ = 0.0;
 };
 
-// The convex pieces of all faces, each with the face's index k as its id.
-std::vector<ScenePolygon> Pieces(std::vector<SceneFace>& faces, std::vector<int>& ids,
-                                 std::vector<Vec3>& radiosity) {
+// "face K" and, when the face says where it was read from, " (FILE:LINE)".
+std::string FaceName(const Face& f, std::size_t k) {
+  std::string name = "face " + std::to_string(k);
+  if (!f.where.file.empty()) name += " (" + f.where.ToString() + ")";
+  return name;
+}
+
+// The convex pieces of all faces, each with the face's index k as its id and rank[k] (or k) as
+// its rank.
+std::vector<ScenePolygon> Pieces(std::span<const Face> faces,
+                                 std::span<const SideRadiosity> radiosity,
+                                 std::span<const int> rank) {
+  if (radiosity.size() != faces.size() || (!rank.empty() && rank.size() != faces.size())) {
+    throw Error(ErrorCode::kPrecondition, "ExactScene: " + std::to_string(faces.size()) +
+                                              " faces but " + std::to_string(radiosity.size()) +
+                                              " radiosities and " + std::to_string(rank.size()) +
+                                              " ranks (one per face, or no ranks)");
+  }
   std::vector<ScenePolygon> pieces;
-  ids.reserve(faces.size());
-  radiosity.reserve(faces.size());
   for (std::size_t k = 0; k < faces.size(); ++k) {
-    SceneFace& f = faces[k];
-    if (!Finite(f.radiosity)) {
-      throw Error(ErrorCode::kNonFiniteInput,
-                  "face " + std::to_string(f.id) + ": non-finite radiosity");
+    if (!Finite(radiosity[k].front) || !Finite(radiosity[k].back)) {
+      throw Error(ErrorCode::kNonFiniteInput, FaceName(faces[k], k) + ": non-finite radiosity");
     }
     std::vector<std::vector<Vec3>> convex;
     try {
-      convex = ConvexPieces(f.vertices);
+      convex = hemisphere::ConvexPieces(faces[k].vertices);
     } catch (const Error& e) {
-      throw Error(e.code(), "face " + std::to_string(f.id) + ": " + Reason(e));
+      throw Error(e.code(), FaceName(faces[k], k) + ": " + Reason(e));
     }
+    const int id = static_cast<int>(k);
     for (std::vector<Vec3>& c : convex) {
-      pieces.push_back(ScenePolygon{std::move(c), static_cast<int>(k), f.id});
+      pieces.push_back(ScenePolygon{std::move(c), id, rank.empty() ? id : rank[k]});
     }
-    ids.push_back(f.id);
-    radiosity.push_back(f.radiosity);
   }
   return pieces;
 }
 
 }  // namespace
 
-ExactScene::ExactScene(std::vector<SceneFace> faces) : bsp_(Pieces(faces, ids_, radiosity_)) {}
+std::vector<SideRadiosity> DirectRadiosity(const Scene& scene) {
+  std::vector<SideRadiosity> b;
+  b.reserve(scene.faces.size());
+  for (const Face& f : scene.faces) b.push_back(SideRadiosity{scene.Emission(f), Vec3(0.0)});
+  return b;
+}
+
+ExactScene::ExactScene(std::span<const Face> faces, std::span<const SideRadiosity> radiosity,
+                       std::span<const int> rank)
+    : bsp_(Pieces(faces, radiosity, rank)) {
+  radiosity_.assign(radiosity.begin(), radiosity.end());
+}
 
 PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n,
                            const IrradianceOptions& options) {
@@ -81,14 +104,14 @@ PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n
     throw Error(ErrorCode::kDegenerateInput, "Irradiance: the normal is zero");
   }
   PointIrradiance out;
-  CoverageBsp cover(x, n);
+  hemisphere::CoverageBsp cover(x, n);
   CompensatedSum covered, h[3];
   struct Acc {
     CompensatedSum solid_angle, form_factor;
   };
   // Key: (face index k, 0 for front / 1 for back).
   std::map<std::pair<std::size_t, int>, Acc> per_face;
-  std::vector<VisibleFragment> visible;
+  std::vector<hemisphere::VisibleFragment> visible;
   scene.bsp().FrontToBack(x, [&](const ScenePolygon& piece) {
     ++out.patches_projected;
     // Edge-on when x lies in the face's plane (exact input points), whether or not the piece's
@@ -102,22 +125,21 @@ PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n
     if (std::find(piece.vertices.begin(), piece.vertices.end(), x) != piece.vertices.end()) {
       return true;
     }
-    const Projection pr = ProjectConvex(x, piece.vertices);
+    const hemisphere::Projection pr = hemisphere::ProjectConvex(x, piece.vertices);
     if (pr.polygon.empty() || pr.front_facing != (side == robust::Sign::Positive)) return true;
     if (!pr.front_facing && options.cull_backfaces) return true;
-    const ConvexPolygon above = ClipToHemisphere(x, n, pr.polygon);
+    const hemisphere::ConvexPolygon above = hemisphere::ClipToHemisphere(x, n, pr.polygon);
     if (above.empty()) return true;
     visible.clear();
     cover.Insert(above, piece.id, &visible);
     const std::size_t k = static_cast<std::size_t>(piece.id);
-    const Vec3& b = scene.radiosity(k);
-    for (const VisibleFragment& f : visible) {
-      const std::vector<Vec3> d = MeasureDirections(x, f.polygon.vertices, f.polygon.edges);
-      const PolygonMeasure m = Measure(d, n);
+    const Vec3& b = pr.front_facing ? scene.radiosity(k).front : scene.radiosity(k).back;
+    for (const hemisphere::VisibleFragment& f : visible) {
+      const std::vector<Vec3> d =
+          hemisphere::MeasureDirections(x, f.polygon.vertices, f.polygon.edges);
+      const hemisphere::PolygonMeasure m = hemisphere::Measure(d, n);
       covered.Add(m.form_factor);
-      if (pr.front_facing) {
-        for (int c = 0; c < 3; ++c) h[c].Add(b[c] * m.form_factor);  // eq. 4
-      }
+      for (int c = 0; c < 3; ++c) h[c].Add(b[c] * m.form_factor);  // eq. 4
       if (options.want_fragments) {
         Acc& acc = per_face[{k, pr.front_facing ? 0 : 1}];
         acc.solid_angle.Add(m.solid_angle);
@@ -130,15 +152,13 @@ PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n
   out.H = Vec3(h[0].value(), h[1].value(), h[2].value());
   out.fully_covered = cover.FullyCovered();
   if (options.want_fragments) {
-    std::multimap<std::pair<int, int>, FaceFragment> sorted;
+    // per_face is ordered by (face, side): the order the header promises.
     for (const auto& [key, acc] : per_face) {
-      const FaceFragment f{scene.id(key.first), key.second == 0, acc.solid_angle.value(),
-                           acc.form_factor.value()};
-      sorted.emplace(std::make_pair(f.face, key.second), f);
+      out.fragments.push_back(FaceFragment{static_cast<int>(key.first), key.second == 0,
+                                           acc.solid_angle.value(), acc.form_factor.value()});
     }
-    for (const auto& [key, f] : sorted) out.fragments.push_back(f);
   }
   return out;
 }
 
-}  // namespace nusselt::hemisphere
+}  // namespace nusselt::scene

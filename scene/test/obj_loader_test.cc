@@ -1,4 +1,4 @@
-// localpass/test/obj_loader_test.cc — LoadObj on the shared Cornell boxes and on small malformed
+// scene/test/obj_loader_test.cc — LoadObj on the shared Cornell boxes and on small malformed
 // files: face numbering, materials, correctly rounded coordinates, and errors naming file and line.
 #include <gtest/gtest.h>
 
@@ -7,11 +7,12 @@
 #include <random>
 #include <string>
 
-#include "nusselt/localpass/scene.h"
 #include "nusselt/robust/error.h"
+#include "nusselt/scene/obj.h"
+#include "nusselt/scene/validate.h"
 #include "test_files.h"
 
-namespace nusselt::localpass {
+namespace nusselt::scene {
 namespace {
 
 using test_util::TempDir;
@@ -35,24 +36,33 @@ void ExpectBadFile(const std::string& path, const std::vector<std::string>& part
   }
 }
 
+// The shared scenes are optional outside CI (cmake/NusseltScenes.cmake): without them the scene
+// tests skip, naming the missing file.
+const char* const kNoScenes = " not present (NUSSELT_SCENES_DIR: the shared scenes folder)";
+
 TEST(LoadObj, CornellBoxOriginal) {
-  if (!std::filesystem::exists(kCornell)) GTEST_SKIP() << kCornell << " not present";
+  if (!std::filesystem::exists(kCornell)) GTEST_SKIP() << kCornell << kNoScenes;
   // Its left wall is non-planar by 0.005: an error by default, naming face, line and file.
   ExpectBadFile(kCornell, {"CornellBox-Original.obj:62:", "face 4", "not planar"});
   LoadOptions o;
   o.allow_non_planar = true;
   const Scene s = LoadObj(kCornell, o);
   ASSERT_EQ(s.faces.size(), 18u);
-  EXPECT_EQ(s.vertices.size(), 72u);
+  EXPECT_EQ(s.source, kCornell);
   EXPECT_EQ(s.EmitterCount(), 1u);
   const Face& light = s.faces[17];
-  EXPECT_EQ(light.line, 168);
+  EXPECT_EQ(light.where.file, kCornell);
+  EXPECT_EQ(light.where.line, 168);
   EXPECT_EQ(s.materials[light.material].name, "light");
+  EXPECT_FALSE(s.TwoSided(light));
+  EXPECT_EQ(s.materials[light.material].where.line, 81);
+  EXPECT_NE(s.materials[light.material].where.file.find("CornellBox-Original.mtl"),
+            std::string::npos);
   EXPECT_EQ(s.Emission(light), Vec3(17, 12, 4));
   EXPECT_EQ(s.materials[s.faces[0].material].name, "floor");
   EXPECT_EQ(s.Reflectance(s.faces[0]), Vec3(0.725, 0.71, 0.68));
   EXPECT_EQ(s.materials[s.faces[4].material].name, "leftWall");
-  EXPECT_GT(s.faces[4].non_planarity, 1e-3);
+  EXPECT_GT(MeasurePlanarity(s.faces[4].vertices).relative(), 1e-3);
   for (const Face& f : s.faces) EXPECT_EQ(f.vertices.size(), 4u);  // quads stay quads
   // Faces under usemtl shortBox (even though `g shortBox` comes after them).
   for (int k = 5; k < 11; ++k) EXPECT_EQ(s.materials[s.faces[k].material].name, "shortBox");
@@ -64,7 +74,7 @@ TEST(LoadObj, CornellBoxOriginal) {
 }
 
 TEST(LoadObj, CornellBoxMmHasNoEmitters) {
-  if (!std::filesystem::exists(kCornellMm)) GTEST_SKIP() << kCornellMm << " not present";
+  if (!std::filesystem::exists(kCornellMm)) GTEST_SKIP() << kCornellMm << kNoScenes;
   ExpectBadFile(kCornellMm, {"cornell_box.obj:", "not planar"});
   LoadOptions o;
   o.allow_non_planar = true;
@@ -95,23 +105,27 @@ TEST(LoadObj, PolygonsGroupsMaterialsAndReferences) {
                                   "o two\nusemtl b\ns 1\n"
                                   "f 1//1 3//1 6//1\n"  // face 2, b
                                   "l 1 2\n");
-  LoadOptions o;
-  o.triangulate = true;
-  const Scene s = LoadObj(obj, o);
+  const Scene s = LoadObj(obj);
+  const std::vector<Vec3> v{{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}};
   ASSERT_EQ(s.faces.size(), 3u);
-  EXPECT_EQ(s.faces[0].vertices.size(), 6u);
-  EXPECT_EQ(s.faces[0].triangles.size(), 4u);
+  EXPECT_EQ(s.faces[0].vertices, v);  // the hexagon stays one polygon
   EXPECT_EQ(s.faces[0].material, -1);
   EXPECT_EQ(s.Emission(s.faces[0]), Vec3(0.0));
-  EXPECT_EQ(s.faces[0].line, 11);
+  EXPECT_EQ(s.faces[0].where.ToString(), obj + ":11");
   EXPECT_EQ(s.materials[s.faces[1].material].name, "a");
   EXPECT_EQ(s.Emission(s.faces[1]), Vec3(1, 2, 3));
-  EXPECT_EQ(s.faces[1].vertex_indices, (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(s.Reflectance(s.faces[1]), Vec3(0.5, 0.25, 1));
+  EXPECT_EQ(s.faces[1].vertices, (std::vector<Vec3>{v[0], v[1], v[2]}));  // -6 -5 -4
+  EXPECT_EQ(s.faces[1].where.line, 14);
   EXPECT_EQ(s.materials[s.faces[2].material].name, "b");
   EXPECT_EQ(s.Reflectance(s.faces[2]), Vec3(0.1, 0.2, 0.3));
-  EXPECT_EQ(s.faces[2].vertex_indices, (std::vector<std::size_t>{0, 2, 5}));
+  EXPECT_EQ(s.faces[2].vertices, (std::vector<Vec3>{v[0], v[2], v[5]}));
   EXPECT_EQ(s.EmitterCount(), 1u);
-  EXPECT_EQ(DirectFaces(s).size(), 4u + 1u + 1u);
+  // Materials say where they were defined; OBJ materials are one-sided.
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[0].where.ToString(), d.Path("m.mtl") + ":1");
+  EXPECT_EQ(s.materials[1].where.ToString(), d.Path("m.mtl") + ":5");
+  EXPECT_FALSE(s.materials[0].two_sided);
 }
 
 TEST(LoadObj, CoordinatesAreCorrectlyRounded) {
@@ -127,11 +141,17 @@ TEST(LoadObj, CoordinatesAreCorrectlyRounded) {
     text += buf;
     want.push_back(p);
   }
-  text += "v 0.1 0.2 0.3\nf 1 2 3\n";
-  want.push_back(Vec3(0.1, 0.2, 0.3));
+  text += "v 0.1 0.2 0.3\nv 0.3 0.1 0.2\nv 0.2 0.3 0.1\n";
+  want.insert(want.end(), {Vec3(0.1, 0.2, 0.3), Vec3(0.3, 0.1, 0.2), Vec3(0.2, 0.3, 0.1)});
+  for (std::size_t i = 0; i < want.size(); i += 3) {
+    text += "f " + std::to_string(i + 1) + " " + std::to_string(i + 2) + " " +
+            std::to_string(i + 3) + "\n";
+  }
   const Scene s = LoadObj(d.Write("r.obj", text));
-  ASSERT_EQ(s.vertices.size(), want.size());
-  for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(s.vertices[i], want[i]) << i;
+  ASSERT_EQ(s.faces.size(), want.size() / 3);
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    ASSERT_EQ(s.faces[i / 3].vertices[i % 3], want[i]) << i;
+  }
 }
 
 TEST(LoadObj, Errors) {
@@ -189,6 +209,9 @@ TEST(LoadObj, Errors) {
   d.Write("nan.mtl", "# x\nnewmtl m\nKd 0.5 nan 0\n");
   ExpectBadFile(file("nanmtl.obj", "mtllib nan.mtl\n" + tri + "usemtl m\nf 1 2 3\n"),
                 {"nan.mtl:3:", "Kd", "not finite"});
+  d.Write("bright.mtl", "newmtl m\nKe 5 5 5\nKd 0.5 1.25 0\n");
+  ExpectBadFile(file("bright.obj", "mtllib bright.mtl\n" + tri + "usemtl m\nf 1 2 3\n"),
+                {"bright.mtl:3:", "Kd", "above 1"});
   d.Write("early.mtl", "# a comment\n\nKd 0.5 0.5 0.5\nnewmtl m\n");
   ExpectBadFile(file("early.obj", "mtllib early.mtl\n" + tri + "f 1 2 3\n"),
                 {"early.mtl:3:", "Kd", "before the first newmtl"});
@@ -208,4 +231,4 @@ TEST(LoadObj, Errors) {
 }
 
 }  // namespace
-}  // namespace nusselt::localpass
+}  // namespace nusselt::scene

@@ -1,4 +1,5 @@
-// localpass/test/test_files.h — a fresh temporary folder per test, and small file helpers.
+// scene/test/test_files.h — a fresh temporary folder per test, and small file helpers (the
+// scene and localpass tests share it).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,7 +9,7 @@
 #include <random>
 #include <string>
 
-namespace nusselt::localpass::test_util {
+namespace nusselt::scene::test_util {
 
 // A folder under the system temp dir, removed at destruction.
 class TempDir {
@@ -45,4 +46,4 @@ inline std::string ReadFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-}  // namespace nusselt::localpass::test_util
+}  // namespace nusselt::scene::test_util

@@ -1,0 +1,19 @@
+// scene/src/readers.h — the readers behind LoadScene (load.h), without the material options:
+// each fills a Scene from its source and validates every face (validate.h); LoadScene and the
+// public per-format entry points (obj.h, ...) apply ApplyMaterialOptions afterwards, once.
+#pragma once
+
+#include <string>
+
+#include "nusselt/scene/load.h"
+#include "nusselt/scene/scene.h"
+
+namespace nusselt::scene::internal {
+
+// Throws kBadOption for a planarity tolerance that is not finite and positive.
+void CheckLoadOptions(const LoadOptions& options);
+
+// obj_loader.cc: the OBJ + MTL reader of obj.h.
+Scene ReadObj(const std::string& path, const LoadOptions& options);
+
+}  // namespace nusselt::scene::internal

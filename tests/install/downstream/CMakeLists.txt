@@ -5,4 +5,4 @@ project(nusselt_downstream LANGUAGES CXX)
 find_package(nusselt CONFIG REQUIRED)
 
 add_executable(downstream main.cc)
-target_link_libraries(downstream PRIVATE nusselt::robust)
+target_link_libraries(downstream PRIVATE nusselt::robust nusselt::scene)

@@ -1,6 +1,7 @@
 // Downstream smoke test: uses the installed nusselt::robust through its public headers only and
-// checks the exact sign of a few predicates whose answer is known by hand. Exit status 1 on any
-// wrong answer.
+// checks the exact sign of a few predicates whose answer is known by hand, and links
+// nusselt::scene (whose OBJ reader needs tinyobjloader, found by the package config). Exit
+// status 1 on any wrong answer.
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <nusselt/robust/predicates.h>
 #include <nusselt/robust/sign.h>
 #include <nusselt/robust/stats.h>
+#include <nusselt/scene/load.h>
 
 namespace {
 
@@ -103,6 +105,23 @@ int main() {
     ++failures;
     std::printf("FAIL orient counters: %llu calls counted, want >= 8\n",
                 static_cast<unsigned long long>(stats.orient.total()));
+  }
+
+  // The scene layer: an unknown built-in scene is a bad option, a missing OBJ a bad file.
+  for (const char* source : {"builtin:no-such-scene", "no-such-scene.obj"}) {
+    ++checks;
+    const nusselt::ErrorCode want =
+        source[0] == 'b' ? nusselt::ErrorCode::kBadOption : nusselt::ErrorCode::kBadFile;
+    try {
+      nusselt::scene::LoadScene(source);
+      ++failures;
+      std::printf("FAIL LoadScene(%s) did not throw\n", source);
+    } catch (const nusselt::Error& e) {
+      if (e.code() != want) {
+        ++failures;
+        std::printf("FAIL LoadScene(%s) threw code %s\n", source, nusselt::ErrorCodeName(e.code()));
+      }
+    }
   }
 
   std::printf("downstream: %d of %d checks passed\n", checks - failures, checks);

@@ -39,10 +39,18 @@ add_subdirectory(scene)
 if(NOT NUSSELT_BUILD_VERIFY STREQUAL "OFF" OR NOT NUSSELT_BUILD_BENCH STREQUAL "OFF")
   find_package(CGAL CONFIG QUIET)
 endif()
+set(nusselt_with_verify OFF)
 if(NUSSELT_BUILD_VERIFY STREQUAL "ON" OR (NUSSELT_BUILD_VERIFY STREQUAL "AUTO" AND CGAL_FOUND))
   if(NOT CGAL_FOUND)
     message(FATAL_ERROR "NUSSELT_BUILD_VERIFY=ON but CGAL was not found (apt-get install libcgal-dev)")
   endif()
+  set(nusselt_with_verify ON)
+endif()
+# What the tests, verify/ and bench/ share (test-only; needs MPFR).
+if(NUSSELT_BUILD_TESTS OR nusselt_with_verify)
+  add_subdirectory(tests/support)
+endif()
+if(nusselt_with_verify)
   add_subdirectory(verify)
 else()
   message(STATUS "nusselt: verify/ skipped (CGAL not found)")
@@ -63,7 +71,9 @@ endif()
 
 add_subdirectory(localpass)
 
-if(NUSSELT_FUZZ)
+# The libFuzzer harnesses (NUSSELT_FUZZ), or in a tests build their one-input replay of every
+# saved input (verify/fuzz/CMakeLists.txt).
+if(NUSSELT_FUZZ OR NUSSELT_BUILD_TESTS)
   add_subdirectory(verify/fuzz)
 endif()
 

@@ -32,7 +32,8 @@ if(NUSSELT_BUILD_TESTS)
     test/stages_test.cc
     test/expansion_test.cc
     test/constructions_test.cc)
-  target_link_libraries(nusselt_robust_test PRIVATE nusselt_robust_internal PkgConfig::GMP GTest::gtest_main)
+  target_link_libraries(nusselt_robust_test PRIVATE nusselt_robust_internal nusselt_test_support PkgConfig::GMP
+                                                 GTest::gtest_main)
   nusselt_target_options(nusselt_robust_test)
   gtest_discover_tests(nusselt_robust_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -6,7 +6,7 @@
 # Profiles:
 #   build  compiler, CMake, Ninja and the libraries of the core and the nusselt CLI
 #   tests  build + GoogleTest, CGAL, MPFR, Google Benchmark (verify/ and bench/)
-#   fuzz   tests + clang (libFuzzer harnesses)
+#   fuzz   tests + clang and its runtime libraries (libFuzzer, ASan, UBSan) for the harnesses
 #
 # Checks each package with `dpkg -s`. When everything is installed it prints nothing and exits 0.
 # When something is missing and we run as root, it runs `apt-get update` once and then
@@ -17,7 +17,7 @@ set -euo pipefail
 build_pkgs=(cmake ninja-build g++ pkg-config libgmp-dev libglm-dev libcli11-dev nlohmann-json3-dev
   libtinyobjloader-dev libpng-dev)
 tests_pkgs=(googletest libgtest-dev libcgal-dev libmpfr-dev libbenchmark-dev)
-fuzz_pkgs=(clang)
+fuzz_pkgs=(clang libclang-rt-14-dev)
 
 usage() {
   echo "usage: $0 [build|tests|fuzz]..." >&2

@@ -4,7 +4,7 @@
 # Seeded case generators (cases.h). No CGAL: bench/ links this too.
 add_library(nusselt_verify_cases STATIC src/cases.cc src/clip_cases.cc)
 target_include_directories(nusselt_verify_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(nusselt_verify_cases PUBLIC nusselt::robust)
+target_link_libraries(nusselt_verify_cases PUBLIC nusselt::robust nusselt_test_support)
 nusselt_target_options(nusselt_verify_cases)
 
 # Exact reference evaluation in CGAL rationals (reference.h names no CGAL type).
@@ -19,15 +19,11 @@ target_link_libraries(nusselt_verify_nef PUBLIC nusselt_verify_cases nusselt::he
 nusselt_target_options(nusselt_verify_nef)
 
 # Exact references for the irradiance fuzz campaign (fuzz_reference.h names no CGAL or MPFR type):
-# lone emitter, parallel rectangles, plane split against CGAL's exact kernel. MPFR through the
-# pkg-config prefix NUSSELT_MPFR (MPFR would clash with CGAL's FindMPFR); imported targets are
-# per directory, so it is looked up here too (pkg-config answers from its cache).
-if(NOT TARGET PkgConfig::NUSSELT_MPFR)
-  pkg_check_modules(NUSSELT_MPFR REQUIRED IMPORTED_TARGET mpfr)
-endif()
+# lone emitter, parallel rectangles, plane split against CGAL's exact kernel; MPFR through
+# nusselt_test_support's wrapper.
 add_library(nusselt_verify_fuzzref STATIC src/fuzz_reference.cc)
 target_link_libraries(nusselt_verify_fuzzref PUBLIC nusselt_verify_cases nusselt::hemisphere
-                                             PRIVATE CGAL::CGAL PkgConfig::NUSSELT_MPFR)
+                                             PRIVATE CGAL::CGAL nusselt_test_support)
 nusselt_target_options(nusselt_verify_fuzzref)
 if(NUSSELT_BUILD_TESTS)
   add_executable(nusselt_verify_fuzzref_test test/fuzz_reference_test.cc)

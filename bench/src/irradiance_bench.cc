@@ -9,48 +9,27 @@
 // normals), so every call is a different point.
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "bench_common.h"
 #include "nusselt/scene/exact_scene.h"
+#include "nusselt/test_support/shapes.h"
+#include "nusselt/test_support/split_mix.h"
 
 namespace nusselt::bench {
 namespace {
 
 using robust::Vec3;
 
-struct Rng {
-  std::uint64_t s;
-  double Next() {  // splitmix64 -> [0, 1)
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1p-53;
-  }
-};
+using Rng = test_support::SplitMix64;
 
 // Box [lo, hi], faces split into n x n patches, facing inward or outward.
 void AddBox(std::vector<scene::Face>& faces, const Vec3& lo, const Vec3& hi, bool inward, int n) {
-  const Vec3 d = hi - lo;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-      Vec3 origin = lo;
-      origin[axis] = side ? hi[axis] : lo[axis];
-      Vec3 u(0.0), v(0.0);
-      u[a1] = d[a1] / n;
-      v[a2] = d[a2] / n;
-      const bool flip = (side == 0) != inward;  // u x v points along +axis
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          const Vec3 a = origin + double(i) * u + double(j) * v;
-          scene::Face f;
-          f.vertices = flip ? std::vector<Vec3>{a, a + v, a + u + v, a + u}
-                            : std::vector<Vec3>{a, a + u, a + u + v, a + v};
-          faces.push_back(f);
-        }
-      }
-    }
+  for (std::vector<Vec3>& q : test_support::BoxQuads(lo, hi, inward, n, n)) {
+    scene::Face f;
+    f.vertices = std::move(q);
+    faces.push_back(f);
   }
 }
 
@@ -62,13 +41,13 @@ struct BenchScene {
 
 BenchScene Room(int wall_patches, int boxes) {
   BenchScene s;
-  Rng rng{12345};
+  Rng rng(12345);
   const Vec3 room(6.0, 4.0, 3.0);
   AddBox(s.faces, Vec3(0.0), room, true, wall_patches);
   std::vector<std::pair<Vec3, Vec3>> solids;
   for (int b = 0; b < boxes; ++b) {
-    const Vec3 lo(0.2 + 5.0 * rng.Next(), 0.2 + 3.2 * rng.Next(), -0.2 + 2.0 * rng.Next());
-    const Vec3 size(0.1 + 0.6 * rng.Next(), 0.1 + 0.6 * rng.Next(), 0.1 + 0.8 * rng.Next());
+    const Vec3 lo(0.2 + 5.0 * rng.Unit(), 0.2 + 3.2 * rng.Unit(), -0.2 + 2.0 * rng.Unit());
+    const Vec3 size(0.1 + 0.6 * rng.Unit(), 0.1 + 0.6 * rng.Unit(), 0.1 + 0.8 * rng.Unit());
     AddBox(s.faces, lo, lo + size, false, 2);
     solids.push_back({lo, lo + size});
   }
@@ -79,14 +58,14 @@ BenchScene Room(int wall_patches, int boxes) {
   s.radiosity.resize(s.faces.size());  // only the light emits, from its front
   s.radiosity.back().front = Vec3(17.0, 12.0, 4.0);
   while (s.points.size() < 64) {
-    const Vec3 p(0.05 + 5.9 * rng.Next(), 0.05 + 3.9 * rng.Next(), 0.05 + 2.8 * rng.Next());
+    const Vec3 p(0.05 + 5.9 * rng.Unit(), 0.05 + 3.9 * rng.Unit(), 0.05 + 2.8 * rng.Unit());
     bool inside = false;
     for (const auto& [lo, hi] : solids) {
       inside |=
           p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
     }
     if (inside) continue;
-    const Vec3 n(2.0 * rng.Next() - 1.0, 2.0 * rng.Next() - 1.0, 2.0 * rng.Next() - 1.0);
+    const Vec3 n(2.0 * rng.Unit() - 1.0, 2.0 * rng.Unit() - 1.0, 2.0 * rng.Unit() - 1.0);
     s.points.push_back({p, n});
   }
   return s;

@@ -15,7 +15,7 @@ GreatCircle Reversed(const GreatCircle& c) {
 Sign SphericalVertex::SideOf(const Vec3& x, const GreatCircle& c) const {
   if (is_explicit) return robust::CircleSide(x, c, p);
   const Sign s = robust::ImplicitSide(x, c1, c2, c);
-  return sign < 0 ? -s : s;
+  return sign * s;
 }
 
 namespace {
@@ -23,10 +23,10 @@ namespace {
 // Two edge circles through a common scene point q meet at +-(q - x), exactly: with
 // n1 = s1 (q' x u1), n2 = s2 (q' x u2) (q' = q - x, u_i = the other endpoint minus x, s_i = +1
 // when q is the circle's first point), n1 x n2 = s1 s2 det(q', u1, u2) q'. The rounded cross
-// product of the two normals loses the direction entirely when the circles nearly coincide (a
-// split piece with three nearly collinear vertices: the fuzz campaign found a fragment vertex
-// below the horizon and 7e-6 of a closed room counted twice). Returns false when the circles
-// share no endpoint or the sign is zero.
+// product of the two normals loses the direction entirely when the circles nearly coincide (three
+// nearly collinear vertices of a split piece), so the shared point's direction is used instead
+// (pinned by verify/regressions/closed-room-nearly-collinear-split-vertices.json). Returns false
+// when the circles share no endpoint or the sign is zero.
 bool SharedEndpointDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2, Vec3* d) {
   if (c1.is_plane() || c2.is_plane()) return false;
   const Vec3* q = nullptr;
@@ -57,9 +57,9 @@ bool SharedEndpointDirection(const Vec3& x, const GreatCircle& c1, const GreatCi
 Vec3 SphericalVertex::Direction(const Vec3& x) const {
   if (is_explicit) return p - x;
   Vec3 d;
-  if (SharedEndpointDirection(x, c1, c2, &d)) return sign < 0 ? -d : d;
+  if (SharedEndpointDirection(x, c1, c2, &d)) return sign == Sign::Negative ? -d : d;
   d = robust::ImplicitDirection(x, c1, c2);
-  if (sign < 0) d = -d;
+  if (sign == Sign::Negative) d = -d;
   // Scale by a power of two (exactly) to the length scale of the circle's defining points, so
   // that the fragment's directions have comparable lengths (form_factor.h, kappa).
   const GreatCircle& c = c1.is_plane() ? c2 : c1;
@@ -136,8 +136,8 @@ std::vector<Vec3> MeasureDirections(const Vec3& x, const std::vector<SphericalVe
   return out;
 }
 
-Placement Classify(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c,
-                   std::vector<Sign>* sides) {
+PolygonSide Classify(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c,
+                     std::vector<Sign>* sides) {
   bool pos = false, neg = false;
   if (sides) sides->resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -146,10 +146,10 @@ Placement Classify(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c,
     pos |= s == Sign::Positive;
     neg |= s == Sign::Negative;
   }
-  if (pos && neg) return Placement::kBoth;
-  if (pos) return Placement::kPositive;
-  if (neg) return Placement::kNegative;
-  return Placement::kOn;
+  if (pos && neg) return PolygonSide::kStraddles;
+  if (pos) return PolygonSide::kPositive;
+  if (neg) return PolygonSide::kNegative;
+  return PolygonSide::kOnCircle;
 }
 
 namespace {
@@ -173,11 +173,11 @@ void KeepSide(const ConvexPolygon& p, const std::vector<Sign>& sides, const Grea
     if (si > 0 && sj < 0) {
       // Leaving the kept side: the crossing (e leaves the positive side of `along`) is
       // n_e x n_along; the boundary then follows `along`.
-      out->vertices.push_back(SphericalVertex::Implicit(e, along, 1));
+      out->vertices.push_back(SphericalVertex::Implicit(e, along, Sign::Positive));
       out->edges.push_back(along);
     } else if (si < 0 && sj > 0) {
       // Entering: the crossing is -(n_e x n_along) = n_along x n_e; the boundary follows e.
-      out->vertices.push_back(SphericalVertex::Implicit(e, along, -1));
+      out->vertices.push_back(SphericalVertex::Implicit(e, along, Sign::Negative));
       out->edges.push_back(e);
     }
   }
@@ -188,19 +188,19 @@ void KeepSide(const ConvexPolygon& p, const std::vector<Sign>& sides, const Grea
 void Split(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c, ConvexPolygon* positive,
            ConvexPolygon* negative) {
   std::vector<Sign> sides;
-  const Placement where = Classify(x, p, c, &sides);
+  const PolygonSide where = Classify(x, p, c, &sides);
   if (positive) *positive = ConvexPolygon{};
   if (negative) *negative = ConvexPolygon{};
   switch (where) {
-    case Placement::kPositive:
+    case PolygonSide::kPositive:
       if (positive) *positive = p;
       return;
-    case Placement::kNegative:
+    case PolygonSide::kNegative:
       if (negative) *negative = p;
       return;
-    case Placement::kOn:
+    case PolygonSide::kOnCircle:
       return;
-    case Placement::kBoth:
+    case PolygonSide::kStraddles:
       break;
   }
   if (positive) KeepSide(p, sides, c, 1, positive);

@@ -44,19 +44,19 @@ void CoverageBsp::Filter(Link link, const ConvexPolygon& p, int id,
   }
   const GreatCircle circle = nodes_[at].circle;
   switch (Classify(x_, p, circle)) {
-    case Placement::kPositive:
+    case PolygonSide::kPositive:
       path.push_back({circle, 1});
       Filter(Link{at, 1}, p, id, visible, occlude, path, count);
       path.pop_back();
       return;
-    case Placement::kNegative:
+    case PolygonSide::kNegative:
       path.push_back({circle, -1});
       Filter(Link{at, 0}, p, id, visible, occlude, path, count);
       path.pop_back();
       return;
-    case Placement::kOn:
+    case PolygonSide::kOnCircle:
       return;  // zero area: occludes nothing, receives nothing
-    case Placement::kBoth:
+    case PolygonSide::kStraddles:
       break;
   }
   ConvexPolygon pos, neg;

@@ -39,7 +39,7 @@ bool NotCollinear(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 void CheckFinite(std::span<const Vec3> v) {
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i].x) || !std::isfinite(v[i].y) || !std::isfinite(v[i].z)) {
+    if (!robust::IsFinite(v[i])) {
       throw Error(ErrorCode::kNonFiniteInput,
                   "face vertex " + std::to_string(i) + " has a non-finite coordinate");
     }
@@ -78,9 +78,9 @@ Prepared Prepare(std::span<const Vec3> v) {
     }
   }
   // Newell normal (rounded; it only orders the candidate axes), as a fan from a. The edge vectors
-  // are scaled by a common power of two first: at 1e-198 their products underflowed to zero, the
-  // axis order fell back to x, and a thin face was projected edge-on and reported as not simple
-  // (found by the fuzz campaign).
+  // are scaled by a common power of two first, so that products of tiny edges cannot underflow to
+  // a zero normal, which would project a thin face edge-on (pinned by
+  // verify/regressions/near-scale-ulps-not-simple.json).
   double big = 0.0;
   for (std::size_t k : p.idx) {
     const Vec3 e = v[k] - a;

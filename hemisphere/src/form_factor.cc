@@ -25,9 +25,7 @@ Vec3 Cross(const Vec3& a, const Vec3& b) {
   return Vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 double MaxAbs(const Vec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
-bool IsFinite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using robust::IsFinite;
 Vec3 Ldexp(const Vec3& v, int e) {
   return Vec3(std::ldexp(v.x, e), std::ldexp(v.y, e), std::ldexp(v.z, e));
 }
@@ -182,8 +180,8 @@ PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_
   // Directions whose magnitudes span more than 2^400: after the common scaling below the short
   // ones would lose their low bits (and their squares underflow), so each is first scaled by its
   // own power of two (only directions matter). Within that span nothing changes, and the
-  // differences of nearby directions stay the inputs' (the fuzz campaign found 15 % errors for
-  // a face reaching 1e172 away from a point at distance 2.6).
+  // differences of nearby directions stay the inputs' (pinned by
+  // verify/regressions/near-huge-close-lone-emitter-form-factor.json).
   std::vector<Vec3> rescaled;
   std::span<const Vec3> d = d_in;
   {

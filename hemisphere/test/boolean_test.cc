@@ -1,6 +1,6 @@
 // hemisphere/test/boolean_test.cc — exact boolean operations on spherical regions: every
-// degenerate contact of ARCHITECTURE.md "Where other clippers break", area identities, validity
-// of every output as the next input, and agreement with the exact convex clipper.
+// degenerate contact of docs/ARCHITECTURE.md "Where other clippers break", area identities,
+// validity of every output as the next input, and agreement with the exact convex clipper.
 //
 // Most cases are polygons in the plane z = 1 above x (directions (u, v, 1)): the central
 // projection maps lines of that plane to great circles, so planar intuition (squares sharing
@@ -21,6 +21,8 @@
 
 #include "nusselt/hemisphere/coverage.h"
 #include "nusselt/hemisphere/form_factor.h"
+#include "nusselt/test_support/shapes.h"
+#include "nusselt/test_support/split_mix.h"
 
 namespace nusselt::hemisphere {
 namespace {
@@ -37,19 +39,6 @@ Region Poly(std::vector<Vec3> pts) { return RegionFromPoints(pts); }
 Region Rect(double u0, double v0, double u1, double v1, double w = 1.0) {
   return Poly(
       {P(u0 * w, v0 * w, w), P(u1 * w, v0 * w, w), P(u1 * w, v1 * w, w), P(u0 * w, v1 * w, w)});
-}
-Region Reverse(const Region& r) {
-  Region out;
-  for (const Loop& l : r.loops) {
-    Loop m;
-    const std::size_t n = l.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      m.vertices.push_back(l.vertices[(n - i) % n]);
-      m.edges.push_back(Reversed(l.edges[(2 * n - i - 1) % n]));
-    }
-    out.loops.push_back(m);
-  }
-  return out;
 }
 // The point p with coordinate `axis` moved to the next double toward `toward`.
 Vec3 Nudge(Vec3 p, int axis, double toward) {
@@ -130,7 +119,7 @@ TEST(BooleanTest, InputsAreValid) {
   EXPECT_TRUE(Valid(HemisphereRegion(kN)));
   EXPECT_TRUE(Valid(HemisphereRegion(Vec3(-0.3, 2.0, -0.7))));
   // The reversed square is structurally valid too (the rest of the sphere).
-  EXPECT_TRUE(Valid(Reverse(Rect(0, 0, 1, 1))));
+  EXPECT_TRUE(Valid(test_support::Reversed(Rect(0, 0, 1, 1))));
   // Two loops sharing an edge are not a valid region (they should be merged by Union).
   std::string why;
   EXPECT_FALSE(IsValid(kX, Join(Rect(0, 0, 1, 1), Rect(1, 0, 2, 1)), &why));
@@ -419,8 +408,8 @@ TEST(BooleanTest, CapAgainstRotatedHalfSphere) {
   const Region left = Difference(kX, diamond, k);
   ASSERT_TRUE(Valid(left));
   EXPECT_NEAR(Area(left), PolyArea({P(0, 1), P(-1, 0), P(0, -1)}), 1e-15);
-  EXPECT_EQ(Locate(kX, k, SphericalVertex::Explicit(P(0, 0.5))), Location::kBoundary);
-  EXPECT_EQ(Locate(kX, k, SphericalVertex::Explicit(P(0.5, 0))), Location::kInside);
+  EXPECT_EQ(Locate(kX, k, SphericalVertex::Explicit(P(0, 0.5))), PointInRegion::kBoundary);
+  EXPECT_EQ(Locate(kX, k, SphericalVertex::Explicit(P(0.5, 0))), PointInRegion::kInside);
 }
 
 TEST(BooleanTest, ContainmentOfImplicitLoop) {
@@ -438,31 +427,33 @@ TEST(BooleanTest, ContainmentOfImplicitLoop) {
 
 TEST(BooleanTest, LocateExact) {
   const Region a = Rect(0, 0, 2, 2);
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(1, 1))), Location::kInside);
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(3, 1))), Location::kOutside);
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(2, 1))), Location::kBoundary);
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(2, 2))), Location::kBoundary);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(1, 1))), PointInRegion::kInside);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(3, 1))), PointInRegion::kOutside);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(2, 1))), PointInRegion::kBoundary);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(P(2, 2))), PointInRegion::kBoundary);
   EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(kX + 5.0 * Vec3(2, 1, 1))),
-            Location::kBoundary);
+            PointInRegion::kBoundary);
   // One ulp inside and outside the edge u = 2.
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(Nudge(P(2, 1), 0, 0.0))), Location::kInside);
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(Nudge(P(2, 1), 0, 9.0))), Location::kOutside);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(Nudge(P(2, 1), 0, 0.0))),
+            PointInRegion::kInside);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(Nudge(P(2, 1), 0, 9.0))),
+            PointInRegion::kOutside);
   // Directions below the horizon and behind x.
-  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(kX + Vec3(1, 1, -1))), Location::kOutside);
+  EXPECT_EQ(Locate(kX, a, SphericalVertex::Explicit(kX + Vec3(1, 1, -1))), PointInRegion::kOutside);
   // Implicit points: the crossing of the diagonals of a (inside), of two edge lines (a corner).
-  const SphericalVertex centre = SphericalVertex::Implicit(GreatCircle::Edge(P(0, 0), P(2, 2)),
-                                                           GreatCircle::Edge(P(2, 0), P(0, 2)), 1);
-  const Location lc = Locate(kX, a, centre);
-  const SphericalVertex anti = SphericalVertex::Implicit(GreatCircle::Edge(P(0, 0), P(2, 2)),
-                                                         GreatCircle::Edge(P(2, 0), P(0, 2)), -1);
-  EXPECT_NE(lc, Location::kBoundary);
+  const SphericalVertex centre = SphericalVertex::Implicit(
+      GreatCircle::Edge(P(0, 0), P(2, 2)), GreatCircle::Edge(P(2, 0), P(0, 2)), Sign::Positive);
+  const PointInRegion lc = Locate(kX, a, centre);
+  const SphericalVertex anti = SphericalVertex::Implicit(
+      GreatCircle::Edge(P(0, 0), P(2, 2)), GreatCircle::Edge(P(2, 0), P(0, 2)), Sign::Negative);
+  EXPECT_NE(lc, PointInRegion::kBoundary);
   EXPECT_NE(lc, Locate(kX, a, anti));  // one of the antipodal pair is the centre, inside
-  EXPECT_TRUE(lc == Location::kInside || Locate(kX, a, anti) == Location::kInside);
+  EXPECT_TRUE(lc == PointInRegion::kInside || Locate(kX, a, anti) == PointInRegion::kInside);
   // Inside a region with a hole: in the hole is outside.
   const Region ring = Difference(kX, Rect(0, 0, 4, 4), Rect(1, 1, 3, 3));
-  EXPECT_EQ(Locate(kX, ring, SphericalVertex::Explicit(P(2, 2))), Location::kOutside);
-  EXPECT_EQ(Locate(kX, ring, SphericalVertex::Explicit(P(0.5, 2))), Location::kInside);
-  EXPECT_EQ(Locate(kX, ring, SphericalVertex::Explicit(P(1, 2))), Location::kBoundary);
+  EXPECT_EQ(Locate(kX, ring, SphericalVertex::Explicit(P(2, 2))), PointInRegion::kOutside);
+  EXPECT_EQ(Locate(kX, ring, SphericalVertex::Explicit(P(0.5, 2))), PointInRegion::kInside);
+  EXPECT_EQ(Locate(kX, ring, SphericalVertex::Explicit(P(1, 2))), PointInRegion::kBoundary);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -622,21 +613,7 @@ TEST(BooleanTest, SubnormalOffsetsKeepTopologyExact) {
 // ---------------------------------------------------------------------------------------------
 // Randomised: star polygons, chains of operations, the convex clipper as a reference.
 
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  double Unit() {
-    s_ += 0x9e3779b97f4a7c15ULL;
-    std::uint64_t z = s_;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1p-53;
-  }
-  double Range(double lo, double hi) { return lo + (hi - lo) * Unit(); }
-
- private:
-  std::uint64_t s_;
-};
+using Rng = test_support::SplitMix64;
 
 // A star polygon around (cu, cv) with k vertices; snap > 0 rounds coordinates to multiples of
 // snap (so that many vertices and edges coincide exactly between polygons).

@@ -1,5 +1,5 @@
 // hemisphere/test/coverage_test.cc — exact visibility on closed scenes: the visible fragments'
-// form factors sum to 1 (the invariant of ARCHITECTURE.md), whatever the degeneracies, and do
+// form factors sum to 1 (the invariant of docs/ARCHITECTURE.md), whatever the degeneracies, and do
 // not depend on the input order.
 #include "nusselt/hemisphere/coverage.h"
 
@@ -14,6 +14,7 @@
 #include "nusselt/hemisphere/form_factor.h"
 #include "nusselt/hemisphere/polygon_bsp.h"
 #include "nusselt/hemisphere/projection.h"
+#include "nusselt/test_support/shapes.h"
 
 namespace nusselt::hemisphere {
 namespace {
@@ -27,24 +28,8 @@ ScenePolygon Quad(const Vec3& a, const Vec3& u, const Vec3& v, int id) {
 // into nu x nv patches.
 void AddBox(std::vector<ScenePolygon>& s, const Vec3& lo, const Vec3& hi, bool inward, int nu,
             int nv, int& id) {
-  const Vec3 d = hi - lo;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-      Vec3 origin = lo;
-      origin[axis] = side ? hi[axis] : lo[axis];
-      Vec3 u(0.0), v(0.0);
-      u[a1] = d[a1] / nu;
-      v[a2] = d[a2] / nv;
-      // u x v points along +axis; the face at lo[axis] faces +axis (inward) when inward.
-      const bool flip = (side == 0) != inward;
-      for (int i = 0; i < nu; ++i) {
-        for (int j = 0; j < nv; ++j) {
-          const Vec3 a = origin + double(i) * u + double(j) * v;
-          s.push_back(flip ? Quad(a, v, u, id++) : Quad(a, u, v, id++));
-        }
-      }
-    }
+  for (std::vector<Vec3>& q : test_support::BoxQuads(lo, hi, inward, nu, nv)) {
+    s.push_back(ScenePolygon{std::move(q), id++});
   }
 }
 

@@ -9,7 +9,6 @@
 #include "nusselt/hemisphere/form_factor.h"
 
 #include <gtest/gtest.h>
-#include <mpfr.h>
 
 #include <glm/geometric.hpp>
 
@@ -22,96 +21,21 @@
 #include <vector>
 
 #include "nusselt/robust/error.h"
+#include "nusselt/test_support/mpfr_number.h"
+#include "nusselt/test_support/split_mix.h"
 
 namespace nusselt::hemisphere {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kEps = 0x1p-53;
-constexpr mpfr_prec_t kPrec = 256;
 
-// ---- A tiny RAII wrapper over the MPFR C API (256 bits, round to nearest). ----
-class Mp {
- public:
-  Mp() {
-    mpfr_init2(v_, kPrec);
-    mpfr_set_zero(v_, 1);
-  }
-  Mp(double d) {  // NOLINT: implicit on purpose, doubles convert exactly
-    mpfr_init2(v_, kPrec);
-    mpfr_set_d(v_, d, MPFR_RNDN);
-  }
-  Mp(const Mp& o) {
-    mpfr_init2(v_, kPrec);
-    mpfr_set(v_, o.v_, MPFR_RNDN);
-  }
-  Mp& operator=(const Mp& o) {
-    if (this != &o) mpfr_set(v_, o.v_, MPFR_RNDN);
-    return *this;
-  }
-  ~Mp() { mpfr_clear(v_); }
-  mpfr_ptr get() { return v_; }
-  mpfr_srcptr get() const { return v_; }
-  double Double() const { return mpfr_get_d(v_, MPFR_RNDN); }
-  int Sgn() const { return mpfr_sgn(v_); }
-
- private:
-  mpfr_t v_;
-};
-
-Mp operator+(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_add(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp operator-(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_sub(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp operator*(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_mul(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp operator/(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_div(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp Sqrt(const Mp& a) {
-  Mp r;
-  mpfr_sqrt(r.get(), a.get(), MPFR_RNDN);
-  return r;
-}
-Mp Atan2(const Mp& y, const Mp& x) {
-  Mp r;
-  mpfr_atan2(r.get(), y.get(), x.get(), MPFR_RNDN);
-  return r;
-}
-Mp Sin(const Mp& a) {
-  Mp r;
-  mpfr_sin(r.get(), a.get(), MPFR_RNDN);
-  return r;
-}
-Mp Pi() {
-  Mp r;
-  mpfr_const_pi(r.get(), MPFR_RNDN);
-  return r;
-}
-
-struct MpVec {
-  Mp x, y, z;
-};
-MpVec ToMp(const Vec3& v) { return {v.x, v.y, v.z}; }
-MpVec operator-(const MpVec& a, const MpVec& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-MpVec operator/(const MpVec& a, const Mp& s) { return {a.x / s, a.y / s, a.z / s}; }
-Mp Dot(const MpVec& a, const MpVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-MpVec Cross(const MpVec& a, const MpVec& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-Mp Norm(const MpVec& a) { return Sqrt(Dot(a, a)); }
-MpVec Unit(const MpVec& a) { return a / Norm(a); }
+using test_support::MpfrNumber;
+using test_support::MpfrVec;
+using test_support::Norm;
+using test_support::Pi;
+using test_support::ToMpfr;
+using test_support::Unit;
 
 // ---- Reference values and the header's error scales, all in 256 bits. ----
 struct Reference {
@@ -127,48 +51,48 @@ Reference ComputeReference(const std::vector<Vec3>& d, const Vec3& n_in) {
   Reference ref;
   const std::size_t m = d.size();
   if (m < 3) return ref;
-  const MpVec n = Unit(ToMp(n_in));
-  std::vector<MpVec> raw, a;
+  const MpfrVec n = Unit(ToMpfr(n_in));
+  std::vector<MpfrVec> raw, a;
   for (const Vec3& v : d) {
-    raw.push_back(ToMp(v));
+    raw.push_back(ToMpfr(v));
     a.push_back(Unit(raw.back()));
   }
-  Mp ff, omega, s_ff, s_omega_v, s_omega_n, max_uu;
+  MpfrNumber ff, omega, s_ff, s_omega_v, s_omega_n, max_uu;
   double kappa = 1.0;
   // |d_j - d_i| / (max(|d_i|, |d_j|) |a_j - a_i|)
   auto stretch = [&](std::size_t i, std::size_t j) {
-    const Mp du = Norm(a[j] - a[i]);
+    const MpfrNumber du = Norm(a[j] - a[i]);
     if (du.Sgn() == 0) return;
     const double r = std::max(Norm(raw[i]).Double(), Norm(raw[j]).Double());
-    kappa = std::max(kappa, (Norm(raw[j] - raw[i]) / (Mp(r) * du)).Double());
+    kappa = std::max(kappa, (Norm(raw[j] - raw[i]) / (MpfrNumber(r) * du)).Double());
   };
   for (std::size_t i = 0; i < m; ++i) {
     const std::size_t j = (i + 1) % m;
-    const MpVec c = Cross(a[i], a[j]);
-    const Mp sc = Norm(c);
-    const Mp gamma = Atan2(sc, Dot(a[i], a[j]));
+    const MpfrVec c = Cross(a[i], a[j]);
+    const MpfrNumber sc = Norm(c);
+    const MpfrNumber gamma = Atan2(sc, Dot(a[i], a[j]));
     if (sc.Sgn() != 0) ff = ff + gamma * Dot(n, c) / sc;
     s_ff = s_ff + (gamma - Sin(gamma));
-    omega =
-        omega + Mp(2.0) * Atan2(Dot(n, c), Mp(1.0) + Dot(n, a[i]) + Dot(n, a[j]) + Dot(a[i], a[j]));
+    omega = omega + MpfrNumber(2.0) * Atan2(Dot(n, c), MpfrNumber(1.0) + Dot(n, a[i]) +
+                                                           Dot(n, a[j]) + Dot(a[i], a[j]));
     s_omega_n = s_omega_n + Norm(a[j] - a[i]);
     stretch(i, j);
   }
   for (std::size_t k = 1; k + 1 < m; ++k) {
-    const Mp lu = Norm(a[k] - a[0]), lv = Norm(a[k + 1] - a[0]), le = Norm(a[k + 1] - a[k]);
-    Mp l[3] = {lu, lv, le};
-    std::sort(l, l + 3, [](const Mp& p, const Mp& q) { return mpfr_less_p(p.get(), q.get()); });
+    const MpfrNumber lu = Norm(a[k] - a[0]), lv = Norm(a[k + 1] - a[0]), le = Norm(a[k + 1] - a[k]);
+    MpfrNumber l[3] = {lu, lv, le};
+    std::sort(l, l + 3, [](const MpfrNumber& p, const MpfrNumber& q) { return p < q; });
     s_ff = s_ff + l[0] * l[1];
     s_omega_v = s_omega_v + l[0] * l[1];
     stretch(0, k);
   }
   stretch(0, m - 1);
   for (std::size_t k = 1; k < m; ++k) {
-    const Mp uu = Dot(a[k] - a[0], a[k] - a[0]);
-    if (mpfr_greater_p(uu.get(), max_uu.get())) max_uu = uu;
+    const MpfrNumber uu = Dot(a[k] - a[0], a[k] - a[0]);
+    if (max_uu < uu) max_uu = uu;
   }
   const double two_pi = 2.0 * kPi;
-  ref.ff = (ff / (Mp(2.0) * Pi())).Double();
+  ref.ff = (ff / (MpfrNumber(2.0) * Pi())).Double();
   ref.omega = omega.Double();
   ref.ff_scale = kEps * s_ff.Double() / two_pi;
   ref.ff_bound = (10.0 + 30.0 * kappa) * ref.ff_scale;
@@ -183,21 +107,10 @@ Reference ComputeReference(const std::vector<Vec3>& d, const Vec3& n_in) {
 }
 
 // ---- Seeded generator and geometry helpers. ----
-class Rng {
+// The tests' random stream with a unit-vector draw.
+class Rng : public test_support::SplitMix64 {
  public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t Next() {  // splitmix64
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1p-53; }  // [0, 1)
-  double Range(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  double LogRange(double lo, double hi) { return std::exp(Range(std::log(lo), std::log(hi))); }
-  int Int(int lo, int hi) {
-    return lo + static_cast<int>(Next() % static_cast<std::uint64_t>(hi - lo + 1));
-  }
+  explicit Rng(std::uint64_t seed) : SplitMix64(seed) {}
   Vec3 UnitVector() {
     for (;;) {
       const Vec3 v(Range(-1, 1), Range(-1, 1), Range(-1, 1));
@@ -205,9 +118,6 @@ class Rng {
       if (l > 0.1 && l <= 1.0) return v / l;
     }
   }
-
- private:
-  std::uint64_t s_;
 };
 
 // Right-handed orthonormal frame (t1, t2, w) with t1 x t2 = w.

@@ -45,8 +45,9 @@ constexpr int kRange = 120;
 // The circle's normal in double-word arithmetic. *accurate is false when it cancelled so far
 // that its rounding to doubles would not be accurate to about one ulp: the products are accurate
 // to about 2^-103 of the largest one, so a normal below 2^-48 of it (a circle through two points
-// whose directions from x differ by less than about 2^-48, found by the fuzz campaign: two
-// split points an ulp apart, whose normal cancelled to exactly zero) is recomputed exactly.
+// whose directions from x differ by less than about 2^-48, such as two points an ulp apart) is
+// recomputed exactly (pinned by Constructions.CircleThroughPointsAnUlpApart in
+// robust/test/constructions_test.cc).
 DDVec Normal(const Vec3& x, const GreatCircle& c, bool* accurate = nullptr, int* scaled = nullptr) {
   namespace dd = internal::dd;
   if (accurate) *accurate = true;
@@ -105,8 +106,8 @@ Vec3 RoundScaled(const mpq_class& dx, const mpq_class& dy, const mpq_class& dz) 
 
 // The implicit direction in exact rationals (every double is one), scaled by a power of two and
 // rounded per component: the fallback when the double-word cross product of the two normals has
-// cancelled below its error (nearly coincident circles: the fuzz campaign found it rounding to
-// the zero vector).
+// cancelled below its error (nearly coincident circles, whose rounded cross product can be the
+// zero vector).
 Vec3 ExactImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2) {
   struct QVec {
     mpq_class x, y, z;
@@ -151,9 +152,10 @@ Vec3 ImplicitDirection(const Vec3& x, const GreatCircle& c1, const GreatCircle& 
   bool accurate1 = true, accurate2 = true;
   DDVec a = Normal(x, c1, &accurate1), b = Normal(x, c2, &accurate2);
   if (!accurate1 || !accurate2) return ExactImplicitDirection(x, c1, c2);
-  // A normal can be far smaller than its (scaled) inputs: an edge from a point 1e178 away to one
-  // at distance 1 (the fuzz campaign: the cross product of two such normals underflowed to a
-  // zero direction). Each normal far outside [2^-240, 2^240] is scaled by its own power of two.
+  // A normal can be far smaller than its (scaled) inputs (an edge from a point 1e178 away to one
+  // at distance 1), and the cross product of two such normals must not underflow to a zero
+  // direction: each normal far outside [2^-240, 2^240] is scaled by its own power of two (pinned
+  // by verify/regressions/near-huge-close-order.json).
   for (DDVec* v : {&a, &b}) {
     DD parts[3] = {v->x, v->y, v->z};
     const int e = MaxExponent(parts, 3);

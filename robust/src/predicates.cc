@@ -61,16 +61,16 @@ struct Named {
 template <std::size_t N>
 void RequireFinite(const char* predicate, const Named (&args)[N]) {
   for (const Named& a : args) {
-    if (!AllFinite(*a.v)) ThrowNonFinite(predicate, a.name, *a.v);
+    if (!IsFinite(*a.v)) ThrowNonFinite(predicate, a.name, *a.v);
   }
 }
 
 void RequireFinite(const char* predicate, const char* name, const GreatCircle& c) {
   if (c.is_plane()) {
-    if (!AllFinite(c.n())) ThrowNonFinite(predicate, name, c.n());
+    if (!IsFinite(c.n())) ThrowNonFinite(predicate, name, c.n());
   } else {
-    if (!AllFinite(c.a())) ThrowNonFinite(predicate, name, c.a());
-    if (!AllFinite(c.b())) ThrowNonFinite(predicate, name, c.b());
+    if (!IsFinite(c.a())) ThrowNonFinite(predicate, name, c.a());
+    if (!IsFinite(c.b())) ThrowNonFinite(predicate, name, c.b());
   }
 }
 
@@ -163,7 +163,7 @@ Decided ImplicitSideChain(const Vec3& x, const GreatCircle& c1, const GreatCircl
   if (const auto s = triage::Certain(triage::ImplicitSide(x, c1, c2, c3))) {
     return {*s, Stage::kTriage};
   }
-  if (!AllFinite(x)) ThrowNonFinite("robust::ImplicitSide", "x", x);
+  if (!IsFinite(x)) ThrowNonFinite("robust::ImplicitSide", "x", x);
   RequireFinite("robust::ImplicitSide", "c1", c1);
   RequireFinite("robust::ImplicitSide", "c2", c2);
   RequireFinite("robust::ImplicitSide", "c3", c3);

@@ -78,7 +78,4 @@ double PlaneSideNaive(const Vec3& x, const Vec3& n, const Vec3& v);
 double ImplicitSideNaive(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
                          const GreatCircle& c3);
 
-// True when every coordinate of every argument is finite.
-bool AllFinite(const Vec3& a);
-
 }  // namespace nusselt::robust::internal

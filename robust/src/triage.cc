@@ -16,10 +16,6 @@
 
 namespace nusselt::robust::internal {
 
-bool AllFinite(const Vec3& a) {
-  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-
 TriageValue OrientTriageValue(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
   return triage::Orient(x, a, b, c);
 }

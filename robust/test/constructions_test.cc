@@ -63,7 +63,7 @@ double DirectionError(const Vec3& got, const testing::QVec& want) {
 
 // Far outside [2^-120, 2^120] the inputs are scaled by a power of two first: the directions keep
 // the in-range accuracy (and never overflow to infinity or underflow to zero), for differences
-// from 2^-1000 to 2^1000 (the fuzz campaign found zero and infinite directions at 2^+-600).
+// from 2^-1000 to 2^1000 (at 2^+-600 an unscaled evaluation gives zero or infinite directions).
 TEST(Constructions, ExtremeScalesKeepTheDirection) {
   Rng rng(77);
   double worst = 0;
@@ -88,9 +88,8 @@ TEST(Constructions, ExtremeScalesKeepTheDirection) {
   std::printf("ImplicitDirection at extreme scales: worst direction error %.3g\n", worst);
 }
 
-// Nearly coincident circles (found by the fuzz campaign: two split edges a few ulps apart, 1e170
-// away): the double-word cross product of the normals cancels to zero; the exact fallback gives
-// the direction.
+// Nearly coincident circles (two split edges a few ulps apart, 1e170 away): the double-word
+// cross product of the normals cancels to zero; the exact fallback gives the direction.
 TEST(Constructions, NearlyCoincidentCirclesFallBackToExact) {
   const Vec3 x(0.75, 4.0, 0.625);
   const GreatCircle c1 =
@@ -117,9 +116,9 @@ TEST(Constructions, NearlyCoincidentCirclesFallBackToExact) {
 }
 
 // A circle through two points whose directions from x differ by an ulp or two: its normal is
-// about 2^-106 of the products it is made of, below double-word accuracy, and came out exactly
-// zero (the fuzz campaign: two split points an ulp apart made a fragment vertex with a zero
-// direction). CircleNormal and ImplicitDirection then recompute exactly.
+// about 2^-106 of the products it is made of, below double-word accuracy, so a double-word
+// evaluation can round it to zero (a fragment vertex with a zero direction). CircleNormal and
+// ImplicitDirection then recompute exactly.
 TEST(Constructions, CircleThroughPointsAnUlpApart) {
   const Vec3 x(0x1.0c6f7a0b5ed8bp-20, 0x1.ep+1, 0x1.fffffffffffffp+1);
   const GreatCircle tiny =

@@ -25,7 +25,7 @@ void ExpectWellFormed(const double* e, int n) {
   for (int i = 0; i + 1 < n; ++i) EXPECT_LT(std::fabs(e[i]), std::fabs(e[i + 1]));
 }
 
-double RandomDouble(Rng& rng) { return std::ldexp(rng.Symmetric(), rng.Int(-80, 80)); }
+double RandomDouble(Rng& rng) { return std::ldexp(rng.Sym(), rng.Int(-80, 80)); }
 
 TEST(Expansion, TwoSumTwoProductAreErrorFree) {
   Rng rng(21);

@@ -42,7 +42,7 @@ TEST(Orient, PermutationsAndAgreementWithRationals) {
   for (int i = 0; i < 20000; ++i) {
     const Vec3 x = rng.Point(), a = rng.Point(), b = rng.Point();
     // c nearly in the plane x, a, b: the hard case.
-    const double s = rng.Symmetric(), t = rng.Symmetric();
+    const double s = rng.Sym(), t = rng.Sym();
     const Vec3 c = rng.Ulps(x + s * (a - x) + t * (b - x), 4);
     const Sign ref = testing::SignOfQ(testing::OrientValue(x, a, b, c));
     ASSERT_EQ(Orient(x, a, b, c), ref) << i;
@@ -154,7 +154,7 @@ TEST(PlaneSide, HorizonAndZeros) {
   for (int i = 0; i < 20000; ++i) {
     const Vec3 x = rng.Point(), n = rng.Point();
     const Vec3 t = Vec3(n.y, -n.x, 0.0);  // orthogonal to n
-    const Vec3 v = rng.Ulps(x + rng.Symmetric() * t, 3);
+    const Vec3 v = rng.Ulps(x + rng.Sym() * t, 3);
     ASSERT_EQ(PlaneSide(x, n, v), testing::SignOfQ(testing::PlaneSideValue(x, n, v))) << i;
     ASSERT_EQ(PlaneSide(x, -n, v), -testing::SignOfQ(testing::PlaneSideValue(x, n, v))) << i;
   }
@@ -201,7 +201,7 @@ TEST(Predicates, ScaleByPowersOfTwo) {
   Rng rng(6);
   for (int i = 0; i < 3000; ++i) {
     const Vec3 x = rng.Point(), a = rng.Point(), b = rng.Point();
-    const Vec3 c = rng.Ulps(x + rng.Symmetric() * (a - x) + rng.Symmetric() * (b - x), 2);
+    const Vec3 c = rng.Ulps(x + rng.Sym() * (a - x) + rng.Sym() * (b - x), 2);
     const Vec3 d = rng.Point(), e = rng.Point();
     const Sign so = Orient(x, a, b, c);
     const Sign si =

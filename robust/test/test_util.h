@@ -9,24 +9,15 @@
 #include <cstdint>
 
 #include "nusselt/robust/predicates.h"
+#include "nusselt/test_support/split_mix.h"
 
 namespace nusselt::robust::testing {
 
-class Rng {
+// The tests' random stream (test_support/split_mix.h) with the point helpers they use.
+class Rng : public test_support::SplitMix64 {
  public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t Next() {  // splitmix64
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1p-53; }  // [0, 1)
-  double Symmetric() { return 2.0 * Uniform() - 1.0; }                      // [-1, 1)
-  int Int(int lo, int hi) {
-    return lo + static_cast<int>(Next() % static_cast<std::uint64_t>(hi - lo + 1));
-  }
-  Vec3 Point() { return Vec3(Symmetric(), Symmetric(), Symmetric()); }
+  explicit Rng(std::uint64_t seed) : SplitMix64(seed) {}
+  Vec3 Point() { return Vec3(Sym(), Sym(), Sym()); }
   Vec3 IntPoint(int lo, int hi) { return Vec3(Int(lo, hi), Int(lo, hi), Int(lo, hi)); }
   // v moved by up to k ulps per coordinate.
   Vec3 Ulps(const Vec3& v, int k) { return Vec3(Ulp(v.x, k), Ulp(v.y, k), Ulp(v.z, k)); }
@@ -36,9 +27,6 @@ class Rng {
       v = std::nextafter(v, steps > 0 ? INFINITY : -INFINITY);
     return v;
   }
-
- private:
-  std::uint64_t s_;
 };
 
 struct QVec {

@@ -111,9 +111,8 @@ TEST(Irradiance, TinyFarRectangle) {
 // A square of half-size 1e150 passing 1e-150 below x is, seen from x, the lower hemisphere (to
 // 1e-300); clipped to the hemisphere of a normal tilted by alpha from +z it is a lune of angle
 // alpha: solid angle 2 alpha, form factor (1 - cos alpha) / 2. Its horizon edge joins two
-// vertices antipodal to within 1e-300, from whose directions alone the edge's circle is lost
-// (convex_polygon.h MeasureDirections): the fuzz campaign measured 3.87 sr for 3.75 on such a
-// case.
+// vertices antipodal to within 1e-300, from whose directions alone the edge's circle is lost, so
+// it is measured through a midpoint on its own circle (convex_polygon.h MeasureDirections).
 TEST(Irradiance, HugePolygonGrazingXIsALune) {
   const double big = 1e150;
   const ExactScene scene = Build({Lit({Vec3(-big, -0.75 * big, 0), Vec3(0.75 * big, -big, 0),
@@ -246,8 +245,8 @@ TEST(Irradiance, ClosedRoomWithNonConvexFacesIsCovered) {
 
 // Random tilted triangles cutting through each other inside a closed room: PolygonBsp splits
 // them by each other's planes with rounded crossing points, so its pieces are in general neither
-// exactly planar nor exactly convex until decomposed (regression: covered reached 1.5 on a real
-// mesh before polygon_bsp.cc decomposed its cut pieces).
+// exactly planar nor exactly convex until decomposed: the pieces must be decomposed (as
+// polygon_bsp.cc does) for the covered region to stay in [0, 1].
 TEST(Irradiance, InterpenetratingTrianglesInAClosedRoom) {
   std::mt19937_64 g(23);
   std::uniform_real_distribution<double> u(0.5, 3.5), d(-0.6, 0.6);

@@ -46,6 +46,7 @@
 // - the CoverageBsp fragments of Q2 are valid, contain every point inside Q2 ∖ Q1 and no point
 //   outside it; FullyCovered only when Q1 ∪ Q2 measures the whole hemisphere.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -66,14 +67,15 @@
 #include "nusselt/robust/constructions.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/robust/predicates.h"
+#include "nusselt/test_support/shapes.h"
 
 namespace {
 
 namespace h = nusselt::hemisphere;
 using h::ConvexPolygon;
 using h::GreatCircle;
-using h::Location;
 using h::Loop;
+using h::PointInRegion;
 using h::Region;
 using h::SphericalVertex;
 using nusselt::robust::Sign;
@@ -99,12 +101,11 @@ class Reader {
  public:
   Reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
   std::uint8_t Byte() { return pos_ < size_ ? data_[pos_++] : 0; }
+  // Eight bytes, little endian, as the bits of a double.
   double Raw() {
-    std::uint8_t b[8];
-    for (std::uint8_t& c : b) c = Byte();
-    double v;
-    std::memcpy(&v, b, 8);
-    return v;
+    std::uint64_t u = 0;
+    for (int k = 0; k < 8; ++k) u |= std::uint64_t{Byte()} << (8 * k);
+    return std::bit_cast<double>(u);
   }
   bool done() const { return pos_ >= size_; }
 
@@ -145,9 +146,7 @@ struct Decoder {
   }
 };
 
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using nusselt::robust::IsFinite;
 
 // Whether every non-zero coordinate lies in [2^-120, 2^120], where robust::ImplicitDirection is
 // accurate (constructions.h).
@@ -162,47 +161,42 @@ bool InConstructionRange(const Vec3& v) {
 // ---------------------------------------------------------------------------------------------
 // Regions.
 
-Region Reverse(const Region& r) {
-  Region out;
-  for (const Loop& l : r.loops) {
-    Loop m;
-    const std::size_t n = l.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      m.vertices.push_back(l.vertices[(n - i) % n]);
-      m.edges.push_back(h::Reversed(l.edges[(2 * n - i - 1) % n]));
-    }
-    out.loops.push_back(m);
-  }
-  return out;
+const char* LocName(PointInRegion l) {
+  return l == PointInRegion::kInside ? "inside"
+                                     : (l == PointInRegion::kOutside ? "outside" : "boundary");
 }
 
-const char* LocName(Location l) {
-  return l == Location::kInside ? "inside" : (l == Location::kOutside ? "outside" : "boundary");
-}
-
-// The allowed locations in the regularised result, as a bit mask over Location values, from the
-// locations in the operands (closed regular sets: a boundary point has interior points of its
+// The allowed locations in the regularised result, as a bit mask over PointInRegion values, from
+// the locations in the operands (closed regular sets: a boundary point has interior points of its
 // set and points outside it arbitrarily close).
-unsigned Bit(Location l) { return 1u << static_cast<int>(l); }
-unsigned ExpectIntersection(Location a, Location b) {
-  if (a == Location::kOutside || b == Location::kOutside) return Bit(Location::kOutside);
-  if (a == Location::kInside && b == Location::kInside) return Bit(Location::kInside);
-  if (a == Location::kInside || b == Location::kInside) return Bit(Location::kBoundary);
-  return Bit(Location::kBoundary) | Bit(Location::kOutside);
+unsigned Bit(PointInRegion l) { return 1u << static_cast<int>(l); }
+unsigned ExpectIntersection(PointInRegion a, PointInRegion b) {
+  if (a == PointInRegion::kOutside || b == PointInRegion::kOutside)
+    return Bit(PointInRegion::kOutside);
+  if (a == PointInRegion::kInside && b == PointInRegion::kInside)
+    return Bit(PointInRegion::kInside);
+  if (a == PointInRegion::kInside || b == PointInRegion::kInside)
+    return Bit(PointInRegion::kBoundary);
+  return Bit(PointInRegion::kBoundary) | Bit(PointInRegion::kOutside);
 }
-unsigned ExpectUnion(Location a, Location b) {
-  if (a == Location::kInside || b == Location::kInside) return Bit(Location::kInside);
-  if (a == Location::kOutside && b == Location::kOutside) return Bit(Location::kOutside);
-  if (a == Location::kOutside || b == Location::kOutside) return Bit(Location::kBoundary);
-  return Bit(Location::kBoundary) | Bit(Location::kInside);
+unsigned ExpectUnion(PointInRegion a, PointInRegion b) {
+  if (a == PointInRegion::kInside || b == PointInRegion::kInside)
+    return Bit(PointInRegion::kInside);
+  if (a == PointInRegion::kOutside && b == PointInRegion::kOutside)
+    return Bit(PointInRegion::kOutside);
+  if (a == PointInRegion::kOutside || b == PointInRegion::kOutside)
+    return Bit(PointInRegion::kBoundary);
+  return Bit(PointInRegion::kBoundary) | Bit(PointInRegion::kInside);
 }
-unsigned ExpectDifference(Location a, Location b) {  // a minus b
-  if (a == Location::kOutside || b == Location::kInside) return Bit(Location::kOutside);
-  if (a == Location::kInside && b == Location::kOutside) return Bit(Location::kInside);
-  if (a == Location::kBoundary && b == Location::kBoundary) {
-    return Bit(Location::kBoundary) | Bit(Location::kOutside);
+unsigned ExpectDifference(PointInRegion a, PointInRegion b) {  // a minus b
+  if (a == PointInRegion::kOutside || b == PointInRegion::kInside)
+    return Bit(PointInRegion::kOutside);
+  if (a == PointInRegion::kInside && b == PointInRegion::kOutside)
+    return Bit(PointInRegion::kInside);
+  if (a == PointInRegion::kBoundary && b == PointInRegion::kBoundary) {
+    return Bit(PointInRegion::kBoundary) | Bit(PointInRegion::kOutside);
   }
-  return Bit(Location::kBoundary);
+  return Bit(PointInRegion::kBoundary);
 }
 
 struct Context {
@@ -346,25 +340,26 @@ void AddCrossSamples(Context& c, const Region& a, const Region& b) {
     for (const Loop& lb : b.loops) {
       for (const GreatCircle& ea : la.edges) {
         for (const GreatCircle& eb : lb.edges) {
-          AddSample(c, SphericalVertex::Implicit(ea, eb, 1));
-          AddSample(c, SphericalVertex::Implicit(ea, eb, -1));
+          AddSample(c, SphericalVertex::Implicit(ea, eb, Sign::Positive));
+          AddSample(c, SphericalVertex::Implicit(ea, eb, Sign::Negative));
         }
       }
     }
   }
 }
 
-Location Loc(const Context& c, const Region& r, const SphericalVertex& q) {
+PointInRegion Loc(const Context& c, const Region& r, const SphericalVertex& q) {
   return h::Locate(c.x, r, q);
 }
-Location HorizonLoc(const Context& c, const SphericalVertex& q) {
+PointInRegion HorizonLoc(const Context& c, const SphericalVertex& q) {
   const Sign s = q.SideOf(c.x, GreatCircle::Plane(c.n));
-  return s == Sign::Positive ? Location::kInside
-                             : (s == Sign::Zero ? Location::kBoundary : Location::kOutside);
+  return s == Sign::Positive
+             ? PointInRegion::kInside
+             : (s == Sign::Zero ? PointInRegion::kBoundary : PointInRegion::kOutside);
 }
 
-void ExpectLoc(Location got, unsigned allowed, Location a, Location b, const char* what,
-               std::size_t sample) {
+void ExpectLoc(PointInRegion got, unsigned allowed, PointInRegion a, PointInRegion b,
+               const char* what, std::size_t sample) {
   if (Bit(got) & allowed) return;
   Fail(std::string(what) + ": sample " + std::to_string(sample) + " is " + LocName(got) +
        " (operands: " + LocName(a) + ", " + LocName(b) + ")");
@@ -398,7 +393,8 @@ bool Convex(const Context& c, const std::vector<Vec3>& p) {
   }
   // No two vertices antipodal (x on the segment between them): a planar polygon seen from a
   // point off its plane never has such a pair, and ClipToHemisphere then makes an edge of exactly
-  // pi when both lie on the horizon (regressions/clipper/clip-antipodal-vertices, reported).
+  // pi when both lie on the horizon, outside the region model (boolean.h: every edge shorter than
+  // pi); regressions/clipper/clip-antipodal-vertices pins that such polygons stay out.
   // Collinear with x: the normal (p_i - x) x (p_j - x) is zero, i.e. the side of every probe (x
   // with coordinate k replaced, exact) is zero; opposite: some coordinate of p - x (its sign is
   // exact) has opposite signs.
@@ -448,7 +444,7 @@ void Prepare(const Context& c, Polygon& poly) {
   if (!h::IsValid(c.x, r, nullptr, &c.n)) return;
   h::RegionTopology t = h::Topology(c.x, r, c.n);
   if (t.holes == 1) {
-    r = Reverse(r);
+    r = nusselt::test_support::Reversed(r);
     Valid(c, r, "reversed valid loop");
     t = h::Topology(c.x, r, c.n);
   }
@@ -460,7 +456,7 @@ void CheckClip(const Context& c, const Polygon& poly) {
   const Region p = h::RegionFromConvex(*poly.convex);
   for (std::size_t s = 0; s < c.samples.size(); ++s) {
     const SphericalVertex& q = c.samples[s];
-    const Location lp = Loc(c, p, q), lh = HorizonLoc(c, q);
+    const PointInRegion lp = Loc(c, p, q), lh = HorizonLoc(c, q);
     ExpectLoc(Loc(c, poly.region, q), ExpectIntersection(lp, lh), lp, lh, "ClipToHemisphere", s);
   }
 }
@@ -485,7 +481,7 @@ Results Operate(const Context& c, const Region& a, const Region& b) {
 void CheckLocations(const Context& c, const Region& a, const Region& b, const Results& r) {
   for (std::size_t s = 0; s < c.samples.size(); ++s) {
     const SphericalVertex& q = c.samples[s];
-    const Location la = Loc(c, a, q), lb = Loc(c, b, q);
+    const PointInRegion la = Loc(c, a, q), lb = Loc(c, b, q);
     ExpectLoc(Loc(c, r.i, q), ExpectIntersection(la, lb), la, lb, "A∩B", s);
     ExpectLoc(Loc(c, r.d, q), ExpectDifference(la, lb), la, lb, "A∖B", s);
     ExpectLoc(Loc(c, r.e, q), ExpectDifference(lb, la), la, lb, "B∖A", s);
@@ -497,7 +493,7 @@ void CheckSame(const Context& c, const Region& r, const Region& s, const std::st
   const h::RegionTopology tr = h::Topology(c.x, r, c.n), ts = h::Topology(c.x, s, c.n);
   Expect(tr.pieces == ts.pieces && tr.holes == ts.holes, what + ": topology differs");
   for (std::size_t k = 0; k < c.samples.size(); ++k) {
-    const Location lr = Loc(c, r, c.samples[k]), ls = Loc(c, s, c.samples[k]);
+    const PointInRegion lr = Loc(c, r, c.samples[k]), ls = Loc(c, s, c.samples[k]);
     Expect(lr == ls,
            what + ": sample " + std::to_string(k) + " " + LocName(lr) + " vs " + LocName(ls));
   }
@@ -553,7 +549,7 @@ void CheckHemisphere(const Context& c, const Region& a) {
   const Region u = h::Union(c.x, a, hr);
   Valid(c, u, "A∪H");
   for (std::size_t s = 0; s < c.samples.size(); ++s) {
-    const Location lu = Loc(c, u, c.samples[s]), lh = HorizonLoc(c, c.samples[s]);
+    const PointInRegion lu = Loc(c, u, c.samples[s]), lh = HorizonLoc(c, c.samples[s]);
     Expect(lu == lh,
            "A∪H = H: sample " + std::to_string(s) + " " + LocName(lu) + " vs " + LocName(lh));
   }
@@ -591,17 +587,17 @@ void CheckCoverage(const Context& c, const Polygon& p1, const Polygon& p2) {
   Near(a2, Area(c, d), t2 + AreaError(c, d), "CoverageBsp: fragments of Q2 measure Q2∖Q1");
   for (std::size_t s = 0; s < c.samples.size(); ++s) {
     const SphericalVertex& q = c.samples[s];
-    const Location ld = Loc(c, d, q);
+    const PointInRegion ld = Loc(c, d, q);
     bool in_some = false;
     for (const Region& r : f2) {
-      const Location lf = Loc(c, r, q);
-      if (ld == Location::kOutside) {
-        Expect(lf == Location::kOutside, "CoverageBsp: a fragment of Q2 contains sample " +
-                                             std::to_string(s) + " outside Q2∖Q1");
+      const PointInRegion lf = Loc(c, r, q);
+      if (ld == PointInRegion::kOutside) {
+        Expect(lf == PointInRegion::kOutside, "CoverageBsp: a fragment of Q2 contains sample " +
+                                                  std::to_string(s) + " outside Q2∖Q1");
       }
-      in_some = in_some || lf != Location::kOutside;
+      in_some = in_some || lf != PointInRegion::kOutside;
     }
-    if (ld == Location::kInside) {
+    if (ld == PointInRegion::kInside) {
       Expect(in_some,
              "CoverageBsp: sample " + std::to_string(s) + " inside Q2∖Q1 is in no fragment");
     }
@@ -614,22 +610,28 @@ void CheckCoverage(const Context& c, const Polygon& p1, const Polygon& p2) {
   }
 }
 
-void Run(const std::uint8_t* data, std::size_t size) {
+// The decoded input: viewpoint, normal, polygons (their points in input order too).
+struct Input {
+  std::uint8_t mode = 0;
+  Vec3 x, n;
+  std::vector<Polygon> polys;
+  std::vector<Vec3> points;
+};
+
+Input Decode(const std::uint8_t* data, std::size_t size) {
   Reader in(data, size);
-  const std::uint8_t mode = in.Byte();
-  Decoder dec{in, mode & 3};
+  Input input;
+  input.mode = in.Byte();
+  Decoder dec{in, input.mode & 3};
   if (dec.encoding == 3) {
     dec.e1 = std::clamp(static_cast<int>(static_cast<std::int8_t>(in.Byte())) * 8, -1000, 1000);
     dec.e2 = std::clamp(static_cast<int>(static_cast<std::int8_t>(in.Byte())) * 8, -1000, 1000);
   }
-  Context c;
-  c.x = dec.Point();
-  c.n = dec.Point();
-  const int count = (mode & 4) ? 3 : 2;
-  std::vector<Vec3> points;
-  std::vector<Polygon> polys(count);
-  bool finite = Finite(c.x) && Finite(c.n);
-  for (Polygon& p : polys) {
+  input.x = dec.Point();
+  input.n = dec.Point();
+  input.polys.resize((input.mode & 4) ? 3 : 2);
+  std::vector<Vec3>& points = input.points;
+  for (Polygon& p : input.polys) {
     const int m = 3 + in.Byte() % 6;
     for (int k = 0; k < m; ++k) {
       const std::uint8_t t = in.Byte();
@@ -642,65 +644,55 @@ void Run(const std::uint8_t* data, std::size_t size) {
       } else {
         q = dec.Point();
       }
-      finite = finite && Finite(q);
       points.push_back(q);
       p.points.push_back(q);
     }
   }
+  return input;
+}
 
-  if (!finite) {
-    // Non-finite input: the operations must refuse it (the predicates throw). Intersection of
-    // the polygon holding the first non-finite point (or any, if x is) with another one;
-    // HemisphereRegion when only n is.
-    std::size_t k = 0;
-    while (k < polys.size() && Finite(c.x)) {
-      bool ok = true;
-      for (const Vec3& q : polys[k].points) ok = ok && Finite(q);
-      if (!ok) break;
-      ++k;
-    }
-    try {
-      if (k == polys.size()) {
-        (void)h::HemisphereRegion(c.n);
-      } else {
-        (void)h::Intersection(c.x, h::RegionFromPoints(polys[k].points),
-                              h::RegionFromPoints(polys[k == 0 ? 1 : 0].points));
-      }
-    } catch (const nusselt::Error& e) {
-      Expect(e.code() == nusselt::ErrorCode::kNonFiniteInput,
-             std::string("non-finite input: wrong error: ") + e.what());
-      return;
-    }
-    Fail("non-finite input accepted");
+// Non-finite input: the operations must refuse it (the predicates throw). Intersection of the
+// polygon holding the first non-finite point (or any, if x is) with another one; HemisphereRegion
+// when only n is.
+void CheckNonFiniteRefused(const Input& input) {
+  std::size_t k = 0;
+  while (k < input.polys.size() && IsFinite(input.x)) {
+    bool ok = true;
+    for (const Vec3& q : input.polys[k].points) ok = ok && IsFinite(q);
+    if (!ok) break;
+    ++k;
   }
-  if (c.n == Vec3(0.0)) {
-    try {
-      (void)h::HemisphereRegion(c.n);
-    } catch (const nusselt::Error& e) {
-      Expect(e.code() == nusselt::ErrorCode::kDegenerateInput, "zero normal: wrong error code");
-      return;
+  try {
+    if (k == input.polys.size()) {
+      (void)h::HemisphereRegion(input.n);
+    } else {
+      (void)h::Intersection(input.x, h::RegionFromPoints(input.polys[k].points),
+                            h::RegionFromPoints(input.polys[k == 0 ? 1 : 0].points));
     }
-    Fail("zero normal accepted by HemisphereRegion");
+  } catch (const nusselt::Error& e) {
+    Expect(e.code() == nusselt::ErrorCode::kNonFiniteInput,
+           std::string("non-finite input: wrong error: ") + e.what());
+    return;
   }
+  Fail("non-finite input accepted");
+}
+
+// The context of a finite input with a non-zero normal: what can be measured, and the input as
+// printed with every failure.
+Context MakeContext(const Input& input) {
+  Context c;
+  c.x = input.x;
+  c.n = input.n;
   c.measurable = InConstructionRange(c.x) && InConstructionRange(c.n);
-  for (const Vec3& p : points) c.measurable = c.measurable && InConstructionRange(p);
+  for (const Vec3& p : input.points) c.measurable = c.measurable && InConstructionRange(p);
   const auto small = [](const Vec3& v) {
     return std::fabs(v.x) < 0x1p1020 && std::fabs(v.y) < 0x1p1020 && std::fabs(v.z) < 0x1p1020;
   };
   c.directions = small(c.x);
-  for (const Vec3& p : points) c.directions = c.directions && small(p);
-  // form_factor.cc measures wrongly (or throws kDegenerateInput: a direction underflows to zero)
-  // when the lengths of a polygon's directions differ by more than about 2^500 (bugs, saved in
-  // verify/fuzz/regressions/clipper/ and reported): such inputs are not measured.
-  double lo = HUGE_VAL, hi = 0.0;
-  for (const Vec3& p : points) {
-    const Vec3 d = p - c.x;
-    const double e = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
-    if (e == 0.0) continue;
-    lo = std::min(lo, std::logb(e));
-    hi = std::max(hi, std::logb(e));
-  }
-  if (hi - lo > 400) c.directions = false;
+  for (const Vec3& p : input.points) c.directions = c.directions && small(p);
+  // Directions of any lengths are measured: form_factor.cc scales each direction by its own
+  // power of two when their lengths span more than 2^400 (pinned by
+  // regressions/clipper/solid-angle-wrong-mixed-lengths and solid-angle-direction-underflow).
   // Extreme magnitudes go to the slow exact stages: fewer sample points.
   c.max_samples = c.measurable ? 48 : 16;
 
@@ -709,15 +701,52 @@ void Run(const std::uint8_t* data, std::size_t size) {
     std::snprintf(buf, sizeof buf, "  %s (%a, %a, %a)\n", name, v.x, v.y, v.z);
     return std::string(buf);
   };
-  g_input = "input (mode " + std::to_string(mode) + "):\n" + show("x", c.x) + show("n", c.n);
-  for (std::size_t k = 0; k < polys.size(); ++k) {
+  g_input = "input (mode " + std::to_string(input.mode) + "):\n" + show("x", c.x) + show("n", c.n);
+  for (std::size_t k = 0; k < input.polys.size(); ++k) {
     g_input += "  polygon " + std::to_string(k) + ":\n";
-    for (const Vec3& q : polys[k].points) g_input += show("  ", q);
+    for (const Vec3& q : input.polys[k].points) g_input += show("  ", q);
   }
+  return c;
+}
+
+// With mode bit 3 and a third polygon C: the chained operand A ∪ C or A ∖ C checked by point
+// location against A and C.
+void CheckChained(const Context& c, const std::vector<Polygon>& polys, std::uint8_t mode,
+                  const Region& a, const Region& b) {
+  if (polys.size() != 3 || !(mode & 8) || polys[0].region.empty() || polys[2].region.empty()) {
+    return;
+  }
+  const Region& a0 = polys[0].region;
+  const Region& cr = polys[2].region;
+  for (std::size_t s = 0; s < c.samples.size(); ++s) {
+    const PointInRegion l0 = Loc(c, a0, c.samples[s]), l2 = Loc(c, cr, c.samples[s]);
+    const unsigned allowed = (mode & 16) ? ExpectDifference(l0, l2) : ExpectUnion(l0, l2);
+    ExpectLoc(Loc(c, (mode & 32) ? b : a, c.samples[s]), allowed, l0, l2, "chained A", s);
+  }
+}
+
+void Run(const std::uint8_t* data, std::size_t size) {
+  Input input = Decode(data, size);
+  bool finite = IsFinite(input.x) && IsFinite(input.n);
+  for (const Vec3& q : input.points) finite = finite && IsFinite(q);
+  if (!finite) return CheckNonFiniteRefused(input);
+  if (input.n == Vec3(0.0)) {
+    try {
+      (void)h::HemisphereRegion(input.n);
+    } catch (const nusselt::Error& e) {
+      Expect(e.code() == nusselt::ErrorCode::kDegenerateInput, "zero normal: wrong error code");
+      return;
+    }
+    Fail("zero normal accepted by HemisphereRegion");
+  }
+  Context c = MakeContext(input);
+  std::vector<Polygon>& polys = input.polys;
+  const std::uint8_t mode = input.mode;
   for (Polygon& p : polys) Prepare(c, p);
 
+  // The operands: A (possibly chained with C), B; swapped with mode bit 5.
   Region a = polys[0].region, b = polys[1].region;
-  if (count == 3 && (mode & 8) && !a.empty() && !polys[2].region.empty()) {
+  if (polys.size() == 3 && (mode & 8) && !a.empty() && !polys[2].region.empty()) {
     const Region& cr = polys[2].region;
     a = (mode & 16) ? h::Difference(c.x, a, cr) : h::Union(c.x, a, cr);
     Valid(c, a, "chained A");
@@ -732,15 +761,7 @@ void Run(const std::uint8_t* data, std::size_t size) {
   AddCrossSamples(c, a, b);
 
   for (const Polygon& p : polys) CheckClip(c, p);
-  if (count == 3 && (mode & 8) && !polys[0].region.empty() && !polys[2].region.empty()) {
-    const Region& a0 = polys[0].region;
-    const Region& cr = polys[2].region;
-    for (std::size_t s = 0; s < c.samples.size(); ++s) {
-      const Location l0 = Loc(c, a0, c.samples[s]), l2 = Loc(c, cr, c.samples[s]);
-      const unsigned allowed = (mode & 16) ? ExpectDifference(l0, l2) : ExpectUnion(l0, l2);
-      ExpectLoc(Loc(c, (mode & 32) ? b : a, c.samples[s]), allowed, l0, l2, "chained A", s);
-    }
-  }
+  CheckChained(c, polys, mode, a, b);
   if (a.empty() && b.empty()) return;
 
   const Results r = Operate(c, a, b);

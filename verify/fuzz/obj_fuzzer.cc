@@ -214,9 +214,8 @@ void CheckIrradiance(const sc::Scene& s) {
       Expect(Finite(r.H), "H not finite");
     }
   } catch (const nusselt::Error& e) {
-    // Every face was validated by the loader, so nothing may be refused here (a direction that
-    // underflowed across a 2^100 range of coordinates once was: regressions/obj/
-    // irradiance-zero-direction).
+    // Every face was validated by the loader, so nothing may be refused here, whatever the range
+    // of its coordinates (pinned by regressions/obj/irradiance-zero-direction).
     Fail(std::string("ExactScene / Irradiance refused a loaded scene: ") + e.what());
   }
 }

@@ -49,9 +49,7 @@ void Expect(bool ok, const char* what) {
   if (!ok) Fail(what);
 }
 
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using nusselt::robust::IsFinite;
 
 // Calls f; returns false if it threw nusselt::Error (required iff some input is non-finite).
 template <class F>
@@ -93,7 +91,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Finiteness of the inputs each predicate actually reads.
   const auto all = [](std::initializer_list<Vec3> vs) {
     bool ok = true;
-    for (const Vec3& q : vs) ok = ok && Finite(q);
+    for (const Vec3& q : vs) ok = ok && IsFinite(q);
     return ok;
   };
 
@@ -114,8 +112,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const GreatCircle c1 = GreatCircle::Edge(a, b);
   const GreatCircle c2 = (selector & 8) ? GreatCircle::Plane(p[4]) : GreatCircle::Edge(c, p[4]);
   const GreatCircle c3 = (selector & 16) ? GreatCircle::Plane(p[6]) : GreatCircle::Edge(p[5], p[6]);
-  const bool circles_finite = all({x, a, b, p[4], p[6]}) && ((selector & 8) || Finite(c)) &&
-                              ((selector & 16) || Finite(p[5]));
+  const bool circles_finite = all({x, a, b, p[4], p[6]}) && ((selector & 8) || IsFinite(c)) &&
+                              ((selector & 16) || IsFinite(p[5]));
   Try(circles_finite, [&] {
     const Sign s = nusselt::robust::ImplicitSide(x, c1, c2, c3);
     Expect(s == S(Dot(Cross(Normal(x, c1), Normal(x, c2)), Normal(x, c3))), "ImplicitSide sign");

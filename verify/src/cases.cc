@@ -12,7 +12,7 @@
 // from a Sampler (uniform in [-1, 1] for R and D; random binary exponents per point or per
 // coordinate for X), so class X reuses the R, D and Z constructions at extreme and mixed scales,
 // and adds whole-case scalings by 2^k, subnormal cases and tiny configurations far from the
-// origin. A construction that would leave the finite range is redrawn (see Finite()).
+// origin. A construction that would leave the finite range is redrawn (see IsFinite()).
 #include "cases.h"
 
 #include <array>
@@ -45,18 +45,16 @@ Vec3 Ldexp(const Vec3& v, int k) {
   return Vec3(std::ldexp(v.x, k), std::ldexp(v.y, k), std::ldexp(v.z, k));
 }
 // Binary exponent of the largest coordinate (0 for the zero vector).
-int Expo(const Vec3& v) {
+int MaxExponent(const Vec3& v) {
   const double m = MaxAbs(v);
   return m == 0.0 || !std::isfinite(m) ? 0 : std::ilogb(m);
 }
 // v scaled by a power of two so that its largest coordinate lies in [1, 2) (0 stays 0). Used for
 // constructions only, so that cross products of points at extreme scales stay finite.
-Vec3 Normalized(const Vec3& v) { return Ldexp(v, -Expo(v)); }
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-bool Finite(const GreatCircle& c) {
-  return c.is_plane() ? Finite(c.n()) : Finite(c.a()) && Finite(c.b());
+Vec3 Normalized(const Vec3& v) { return Ldexp(v, -MaxExponent(v)); }
+using robust::IsFinite;
+bool IsFinite(const GreatCircle& c) {
+  return c.is_plane() ? IsFinite(c.n()) : IsFinite(c.a()) && IsFinite(c.b());
 }
 
 // v moved by k ulps (k > 0 up, k < 0 down).
@@ -118,19 +116,19 @@ const Sampler kUniform{};
 
 // Small dyadic coordinates for class Z: integers in [-4, 4] divided by 1, 2 or 4. Every sum,
 // difference and product the Z constructions form stays exact in double.
-double ZVal(Rng& r) {
+double SmallDyadic(Rng& r) {
   const int n = r.Int(-4, 4);
   const int k = r.Int(0, 2);
   return std::ldexp(static_cast<double>(n), -k);
 }
-Vec3 ZPoint(Rng& r) {
-  const double u = ZVal(r);
-  const double v = ZVal(r);
-  const double w = ZVal(r);
+Vec3 SmallDyadicPoint(Rng& r) {
+  const double u = SmallDyadic(r);
+  const double v = SmallDyadic(r);
+  const double w = SmallDyadic(r);
   return Vec3(u, v, w);
 }
 // Small integers in [-3, 3], for exact multipliers and normals.
-Vec3 ZInt(Rng& r) {
+Vec3 SmallIntVector(Rng& r) {
   const int u = r.Int(-3, 3);
   const int v = r.Int(-3, 3);
   const int w = r.Int(-3, 3);
@@ -207,7 +205,7 @@ template <class Case>
 int MaxPositionExpo(const Case& k) {
   int e = std::numeric_limits<int>::min();
   auto f = [&](const Vec3& v) {
-    if (MaxAbs(v) != 0.0) e = std::max(e, Expo(v));
+    if (MaxAbs(v) != 0.0) e = std::max(e, MaxExponent(v));
     return v;
   };
   auto g = [](const Vec3& v) { return v; };
@@ -215,15 +213,15 @@ int MaxPositionExpo(const Case& k) {
   return e == std::numeric_limits<int>::min() ? 0 : e;
 }
 
-bool Finite(const OrientCase& k) {
-  return Finite(k.x) && Finite(k.a) && Finite(k.b) && Finite(k.c);
+bool IsFinite(const OrientCase& k) {
+  return IsFinite(k.x) && IsFinite(k.a) && IsFinite(k.b) && IsFinite(k.c);
 }
-bool Finite(const PlaneSideCase& k) { return Finite(k.x) && Finite(k.n) && Finite(k.v); }
-bool Finite(const ImplicitSideCase& k) {
-  return Finite(k.x) && Finite(k.c1) && Finite(k.c2) && Finite(k.c3);
+bool IsFinite(const PlaneSideCase& k) { return IsFinite(k.x) && IsFinite(k.n) && IsFinite(k.v); }
+bool IsFinite(const ImplicitSideCase& k) {
+  return IsFinite(k.x) && IsFinite(k.c1) && IsFinite(k.c2) && IsFinite(k.c3);
 }
-bool Finite(const CompareAlongArcCase& k) {
-  return Finite(k.x) && Finite(k.a) && Finite(k.b) && Finite(k.d1) && Finite(k.d2);
+bool IsFinite(const CompareAlongArcCase& k) {
+  return IsFinite(k.x) && IsFinite(k.a) && IsFinite(k.b) && IsFinite(k.d1) && IsFinite(k.d2);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -272,7 +270,7 @@ OrientCase OrientD(Rng& r, const Sampler& s) {
     }
     case 3: {  // a small planar cluster around o (spread 2^-5 .. 2^-40 of |o|)
       const Vec3 o = s.Point(r);
-      const int k = Expo(o) - r.Int(5, 40);
+      const int k = MaxExponent(o) - r.Int(5, 40);
       const Vec3 e1 = Ldexp(kUniform.Point(r), k);
       const Vec3 e2 = Ldexp(kUniform.Point(r), k);
       for (Vec3& q : p) {
@@ -311,7 +309,7 @@ OrientCase OrientD(Rng& r, const Sampler& s) {
 // signs occur).
 OrientCase OrientZ(Rng& r) {
   std::array<Vec3, 4> p;
-  for (Vec3& q : p) q = ZPoint(r);
+  for (Vec3& q : p) q = SmallDyadicPoint(r);
   switch (r.Int(0, 5)) {
     case 0: {  // p3 = p0 + u (p1 - p0) + v (p2 - p0), u, v in {-2, -1.5, ..., 2}: exact
       const double u = 0.5 * r.Int(-4, 4);
@@ -327,7 +325,7 @@ OrientCase OrientZ(Rng& r) {
     }
     case 2: {  // all on an axis plane (one coordinate shared)
       const int axis = r.Int(0, 2);
-      const double v = ZVal(r);
+      const double v = SmallDyadic(r);
       for (Vec3& q : p) q[axis] = v;
       break;
     }
@@ -337,10 +335,10 @@ OrientCase OrientZ(Rng& r) {
       break;
     }
     case 4: {  // integer lattice points on the plane k . p = const
-      const Vec3 n = ZInt(r);
-      const Vec3 e1 = Cross(n, ZInt(r));
+      const Vec3 n = SmallIntVector(r);
+      const Vec3 e1 = Cross(n, SmallIntVector(r));
       const Vec3 e2 = Cross(n, e1);
-      const Vec3 o = ZPoint(r);
+      const Vec3 o = SmallDyadicPoint(r);
       for (Vec3& q : p) {
         const double u = r.Int(-2, 2);
         const double v = r.Int(-2, 2);
@@ -404,13 +402,13 @@ PlaneSideCase PlaneSideD(Rng& r, const Sampler& s) {
 }
 
 PlaneSideCase PlaneSideZ(Rng& r) {
-  const Vec3 x = ZPoint(r);
-  Vec3 n = ZInt(r);
-  Vec3 v = ZPoint(r);
+  const Vec3 x = SmallDyadicPoint(r);
+  Vec3 n = SmallIntVector(r);
+  Vec3 v = SmallDyadicPoint(r);
   switch (r.Int(0, 4)) {
     case 0: {  // v = x + t (n x w): exactly on the plane
       const double t = 0.5 * r.Int(-2, 2);
-      v = x + t * Cross(n, ZInt(r));
+      v = x + t * Cross(n, SmallIntVector(r));
       break;
     }
     case 1:
@@ -460,7 +458,7 @@ GreatCircle CircleThrough(Rng& r, const Sampler& s, const Vec3& x, const Vec3& d
     const Vec3 w = Normalized(kUniform.Point(r));
     return GreatCircle::Plane(Ldexp(Normalized(Cross(d, w)), s.Scale(r)));
   }
-  const int k = s.mode == Sampler::Mode::kUniform ? 0 : std::max(Expo(x), s.Scale(r));
+  const int k = s.mode == Sampler::Mode::kUniform ? 0 : std::max(MaxExponent(x), s.Scale(r));
   const double lambda = SignedBetween(r, 0.25, 1.0);
   const Vec3 a = x + Ldexp(lambda * d, k);
   const Vec3 b = s.Point(r);
@@ -524,17 +522,17 @@ ImplicitSideCase ImplicitSideD(Rng& r, const Sampler& s) {
 }
 
 ImplicitSideCase ImplicitSideZ(Rng& r) {
-  const Vec3 x = ZPoint(r);
+  const Vec3 x = SmallDyadicPoint(r);
   std::array<GreatCircle, 3> c = {GreatCircle::Plane(Vec3(0.0)), GreatCircle::Plane(Vec3(0.0)),
                                   GreatCircle::Plane(Vec3(0.0))};
   for (GreatCircle& ci : c) {
-    const Vec3 a = ZPoint(r);
-    const Vec3 b = ZPoint(r);
+    const Vec3 a = SmallDyadicPoint(r);
+    const Vec3 b = SmallDyadicPoint(r);
     ci = GreatCircle::Edge(a, b);
   }
   switch (r.Int(0, 7)) {
     case 0: {  // three edges sharing an endpoint (or from a point on its ray)
-      const Vec3 e = ZPoint(r);
+      const Vec3 e = SmallDyadicPoint(r);
       for (GreatCircle& ci : c) ci = GreatCircle::Edge(e, ci.b());
       if (r.Chance(1, 2)) c[2] = GreatCircle::Edge(x + 2.0 * (e - x), c[2].b());
       break;
@@ -561,12 +559,12 @@ ImplicitSideCase ImplicitSideZ(Rng& r) {
       break;
     }
     case 3: {  // c3 through the exact intersection p = n1 x n2 (integers, exact)
-      if (r.Chance(1, 3)) c[1] = GreatCircle::Plane(ZInt(r));
+      if (r.Chance(1, 3)) c[1] = GreatCircle::Plane(SmallIntVector(r));
       const Vec3 n1 = Cross(c[0].a() - x, c[0].b() - x);
       const Vec3 n2 = c[1].is_plane() ? c[1].n() : Cross(c[1].a() - x, c[1].b() - x);
       const Vec3 p = Cross(n1, n2);
       if (r.Chance(1, 3)) {
-        c[2] = GreatCircle::Plane(Cross(p, ZInt(r)));
+        c[2] = GreatCircle::Plane(Cross(p, SmallIntVector(r)));
       } else {
         const double mu = r.Chance(1, 2) ? 1.0 : -0.5;
         c[2] = GreatCircle::Edge(x + mu * p, c[2].b());
@@ -593,7 +591,7 @@ ImplicitSideCase ImplicitSideZ(Rng& r) {
     }
     case 6: {  // small-integer planes
       for (GreatCircle& ci : c) {
-        if (r.Chance(1, 2)) ci = GreatCircle::Plane(ZInt(r));
+        if (r.Chance(1, 2)) ci = GreatCircle::Plane(SmallIntVector(r));
       }
       break;
     }
@@ -656,7 +654,7 @@ CompareAlongArcCase CompareD(Rng& r, const Sampler& s) {
       const Vec3 nab = Normalized(Cross(Normalized(a - x), Normalized(b - x)));
       Vec3 m = Normalized(Cross(nab, NormalDirection(x, d1)));
       if (Dot(m, Normalized(a - x) + Normalized(b - x)) < 0.0) m = -m;
-      const int k = s.mode == Sampler::Mode::kUniform ? 0 : Expo(a - x);
+      const int k = s.mode == Sampler::Mode::kUniform ? 0 : MaxExponent(a - x);
       const double mu = Between(r, 0.5, 2.0);
       const Vec3 p2 = x + Ldexp(mu * m, k);
       d2 = CrossingAt(r, s, x, p2, r.Chance(1, 5));
@@ -696,13 +694,13 @@ CompareAlongArcCase CompareD(Rng& r, const Sampler& s) {
 }
 
 CompareAlongArcCase CompareZ(Rng& r) {
-  const Vec3 x = ZPoint(r);
-  const Vec3 a = ZPoint(r);
-  const Vec3 b = ZPoint(r);
+  const Vec3 x = SmallDyadicPoint(r);
+  const Vec3 a = SmallDyadicPoint(r);
+  const Vec3 b = SmallDyadicPoint(r);
   // Points of the segment at t = k / 4: exact (k = 0 and 4 are the endpoints).
   auto at = [&](int k) { return a + (0.25 * k) * (b - a); };
   auto edge_through = [&](const Vec3& p) {
-    const Vec3 q = ZPoint(r);
+    const Vec3 q = SmallDyadicPoint(r);
     return GreatCircle::Edge(p, q);
   };
   const int k1 = r.Int(0, 4);
@@ -723,16 +721,16 @@ CompareAlongArcCase CompareZ(Rng& r) {
       d2 = edge_through(at(r.Int(0, 4)));
       break;
     case 4: {  // small-integer planes through the crossing points
-      d1 = GreatCircle::Plane(Cross(p1 - x, ZInt(r)));
+      d1 = GreatCircle::Plane(Cross(p1 - x, SmallIntVector(r)));
       const Vec3 p2 = at(r.Int(0, 4));
-      d2 = GreatCircle::Plane(Cross(p2 - x, ZInt(r)));
+      d2 = GreatCircle::Plane(Cross(p2 - x, SmallIntVector(r)));
       break;
     }
     case 5:  // a circle containing the arc, or a degenerate one: the precondition fails
       d2 = r.Chance(1, 2) ? GreatCircle::Edge(a, b) : GreatCircle::Edge(p1, p1);
       break;
     default:  // generic small circles (may or may not cross)
-      d2 = edge_through(ZPoint(r));
+      d2 = edge_through(SmallDyadicPoint(r));
       break;
   }
   d1 = MaybeReversed(r, d1);
@@ -855,7 +853,7 @@ Case Generate(PredicateStream p, InputClass c, std::uint64_t seed, std::uint64_t
       return ExtremeCase<Case>(r, build_r, build_d, build_z);
     };
     const Case k = build();
-    if (Finite(k)) return k;
+    if (IsFinite(k)) return k;
   }
   Rng r(seed, index, Stream(p, InputClass::kRandom, 99));
   return build_r(r, kUniform);

@@ -257,6 +257,19 @@ Attempt MakeSharedEdge(Rng& r) {
   return p;
 }
 
+// The pair p with a and b lifted to random depths under the sky (a's depths drawn first), or
+// nullopt when either is not spherically convex.
+Attempt WithDepths(Rng& r, ClipPair p, std::vector<Pt>& a, std::vector<Pt>& b) {
+  RandomDepths(r, a);
+  RandomDepths(r, b);
+  auto pa = Convex(p.x, LiftAll(p.x, kSky, a));
+  auto pb = Convex(p.x, LiftAll(p.x, kSky, b));
+  if (!pa || !pb) return std::nullopt;
+  p.a = *pa;
+  p.b = *pb;
+  return p;
+}
+
 Attempt MakeSharedVertex(Rng& r) {
   ClipPair p;
   p.x = RandomX(r);
@@ -271,14 +284,7 @@ Attempt MakeSharedVertex(Rng& r) {
     q.u += du;
     q.v += dv;
   }
-  RandomDepths(r, ha);
-  RandomDepths(r, hb);
-  auto pa = Convex(p.x, LiftAll(p.x, kSky, ha));
-  auto pb = Convex(p.x, LiftAll(p.x, kSky, hb));
-  if (!pa || !pb) return std::nullopt;
-  p.a = *pa;
-  p.b = *pb;
-  return p;
+  return WithDepths(r, p, ha, hb);
 }
 
 Attempt MakeCollinear(Rng& r) {
@@ -303,14 +309,7 @@ Attempt MakeCollinear(Rng& r) {
   } else {
     bp.push_back(Pt{0.5 * (bp[0].u + bp[1].u) + wu, 0.5 * (bp[0].v + bp[1].v) + wv, 1.0});
   }
-  RandomDepths(r, h);
-  RandomDepths(r, bp);
-  auto pa = Convex(p.x, LiftAll(p.x, kSky, h));
-  auto pb = Convex(p.x, LiftAll(p.x, kSky, bp));
-  if (!pa || !pb) return std::nullopt;
-  p.a = *pa;
-  p.b = *pb;
-  return p;
+  return WithDepths(r, p, h, bp);
 }
 
 Attempt MakeContainment(Rng& r) {

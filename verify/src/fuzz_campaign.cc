@@ -155,135 +155,125 @@ FuzzCase Minimize(const FuzzCase& c, const std::string& check, double seconds) {
   return best;
 }
 
-FuzzResult RunFuzzCampaign(const FuzzOptions& options) {
-  const auto t0 = Clock::now();
+namespace {
+
+// The classes the options name (all when none), each once, in the order given.
+std::vector<const FuzzClass*> SelectClasses(const FuzzOptions& options) {
   std::vector<const FuzzClass*> classes;
   if (options.classes.empty()) {
     for (const FuzzClass& c : kClasses) classes.push_back(&c);
-  } else {
-    for (const std::string& n : options.classes) {
-      const FuzzClass* c = FindFuzzClass(n);
-      if (!c) throw std::runtime_error("unknown class " + n);
-      if (std::find(classes.begin(), classes.end(), c) == classes.end()) classes.push_back(c);
+    return classes;
+  }
+  for (const std::string& n : options.classes) {
+    const FuzzClass* c = FindFuzzClass(n);
+    if (!c) throw std::runtime_error("unknown class " + n);
+    if (std::find(classes.begin(), classes.end(), c) == classes.end()) classes.push_back(c);
+  }
+  return classes;
+}
+
+// A check (or the generator, name "generator") that threw: one comparison, one disagreement.
+CheckResult Threw(const char* name, const char* stage, const std::exception& e) {
+  CheckResult r;
+  r.name = name;
+  r.applied = true;
+  r.comparisons = 1;
+  r.disagreement_count = 1;
+  r.disagreements.push_back(std::string("the ") + stage + " threw: " + e.what());
+  return r;
+}
+
+// One worker's state: the time its Nef_S2 checks took, against the share they may take.
+struct WorkerClock {
+  Clock::time_point start = Clock::now();
+  double nef_seconds = 0.0;
+};
+
+// Generates case `index` of cls and runs its checks; the Nef_S2 check only while the worker's
+// share of time for it is not used up (counted in o.nef_sampled).
+std::vector<CheckResult> RunGeneratedCase(const FuzzClass& cls, const FuzzOptions& options,
+                                          std::uint64_t index, WorkerClock& clock,
+                                          FuzzClassOutcome& o, FuzzCase* c) {
+  std::vector<CheckResult> results;
+  try {
+    *c = cls.generate(options.seed, index);
+  } catch (const std::exception& e) {
+    results.push_back(Threw("generator", "generator", e));
+    return results;
+  }
+  for (const char* name : cls.checks) {
+    CheckOptions co;
+    const bool is_nef = std::string_view(name) == "clip_nef";
+    co.nef = is_nef && clock.nef_seconds <= options.nef_fraction * SecondsSince(clock.start);
+    const auto k0 = Clock::now();
+    try {
+      results.push_back(RunOneCheck(*c, name, co));
+    } catch (const std::exception& e) {
+      results.push_back(Threw(name, "check", e));
+    }
+    if (is_nef && co.nef) {
+      clock.nef_seconds += SecondsSince(k0);
+      if (results.back().applied) ++o.nef_sampled;
     }
   }
-  const std::size_t nc = classes.size();
-  const unsigned threads = std::max(1u, options.threads);
-  std::vector<std::atomic<std::uint64_t>> next(nc);
-  std::atomic<std::uint64_t> found{0};
-  std::vector<std::vector<FuzzClassOutcome>> parts(threads, std::vector<FuzzClassOutcome>(nc));
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options.seconds));
-  std::atomic<bool> stop{false};
+  return results;
+}
 
-  const auto work = [&](unsigned t) {
-    const auto w0 = Clock::now();
-    double nef_seconds = 0.0;
-    while (!stop.load(std::memory_order_relaxed) && Clock::now() < deadline) {
-      std::size_t ci = 0;
-      for (std::size_t k = 1; k < nc; ++k) {
-        if (next[k].load() < next[ci].load()) ci = k;
+// Adds one case's check results to its class's tally; keeps its first disagreement as a finding
+// (up to max_reproducers per class). Returns whether the case disagrees.
+bool TallyCase(const FuzzCase& c, const std::vector<CheckResult>& results,
+               std::size_t max_reproducers, FuzzClassOutcome& o) {
+  ++o.cases;
+  ++o.variants[c.variant];
+  bool bad = false;
+  for (const CheckResult& r : results) {
+    CheckTally& q = o.by_check[r.name];
+    q.cases += r.applied;
+    q.comparisons += r.comparisons;
+    q.disagreements += r.disagreement_count > 0;
+    q.skipped += r.skipped;
+    o.comparisons += r.comparisons;
+    if (r.disagreement_count > 0 && !bad) {
+      bad = true;
+      if (o.findings.size() < max_reproducers) {
+        std::string detail;
+        for (const std::string& d : r.disagreements) detail += d + "\n";
+        o.findings.push_back(Finding{c, r.name, detail, {}, c.faces.size()});
       }
-      const std::uint64_t index = next[ci].fetch_add(1);
-      const FuzzClass& cls = *classes[ci];
-      FuzzClassOutcome& o = parts[t][ci];
-      o.name = cls.name;
-      const auto c0 = Clock::now();
-      FuzzCase c;
-      std::vector<CheckResult> results;
-      try {
-        c = cls.generate(options.seed, index);
-      } catch (const std::exception& e) {
-        CheckResult r;
-        r.name = "generator";
-        r.applied = true;
-        r.comparisons = 1;
-        r.disagreement_count = 1;
-        r.disagreements.push_back(std::string("the generator threw: ") + e.what());
-        results.push_back(r);
-      }
-      if (results.empty()) {
-        for (const char* name : cls.checks) {
-          CheckOptions co;
-          const bool is_nef = std::string_view(name) == "clip_nef";
-          co.nef = is_nef && nef_seconds <= options.nef_fraction * SecondsSince(w0);
-          const auto k0 = Clock::now();
-          try {
-            results.push_back(RunOneCheck(c, name, co));
-          } catch (const std::exception& e) {
-            CheckResult r;
-            r.name = name;
-            r.applied = true;
-            r.comparisons = 1;
-            r.disagreement_count = 1;
-            r.disagreements.push_back(std::string("the check threw: ") + e.what());
-            results.push_back(r);
-          }
-          if (is_nef && co.nef) {
-            nef_seconds += SecondsSince(k0);
-            if (results.back().applied) ++o.nef_sampled;
-          }
-        }
-      }
-      ++o.cases;
-      ++o.variants[c.variant];
-      bool bad = false;
-      for (const CheckResult& r : results) {
-        CheckTally& q = o.by_check[r.name];
-        q.cases += r.applied;
-        q.comparisons += r.comparisons;
-        q.disagreements += r.disagreement_count > 0;
-        q.skipped += r.skipped;
-        o.comparisons += r.comparisons;
-        if (r.disagreement_count > 0 && !bad) {
-          bad = true;
-          if (o.findings.size() < options.max_reproducers) {
-            std::string detail;
-            for (const std::string& d : r.disagreements) detail += d + "\n";
-            o.findings.push_back(Finding{c, r.name, detail, {}, c.faces.size()});
-          }
-        }
-      }
-      o.disagreements += bad;
-      if (bad) found.fetch_add(1);
-      o.seconds += SecondsSince(c0);
     }
-    ReleaseReferenceCaches();
-  };
+  }
+  o.disagreements += bad;
+  return bad;
+}
 
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
+// The progress line on stderr until the deadline: rewritten in place on a terminal (every
+// second), one line every 15 s otherwise.
+void ShowProgress(const FuzzOptions& options, const std::vector<const FuzzClass*>& classes,
+                  const std::vector<std::atomic<std::uint64_t>>& next,
+                  const std::atomic<std::uint64_t>& found, Clock::time_point t0,
+                  Clock::time_point deadline) {
   const bool tty = isatty(STDERR_FILENO) == 1;
-  if (options.progress) {
-    double last = -1e9;
-    while (Clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      const double el = SecondsSince(t0);
-      if (el - last < (tty ? 1.0 : 15.0) && Clock::now() < deadline) continue;
-      last = el;
-      std::string line = "fuzz " + std::to_string(static_cast<int>(el)) + "/" +
-                         std::to_string(static_cast<int>(options.seconds)) + " s:";
-      for (std::size_t k = 0; k < nc; ++k) {
-        line += std::string(" ") + classes[k]->name + " " + std::to_string(next[k].load());
-      }
-      line += ", disagreements " + std::to_string(found.load());
-      std::fprintf(stderr, tty ? "\r%s\033[K" : "%s\n", line.c_str());
+  double last = -1e9;
+  while (Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const double el = SecondsSince(t0);
+    if (el - last < (tty ? 1.0 : 15.0) && Clock::now() < deadline) continue;
+    last = el;
+    std::string line = "fuzz " + std::to_string(static_cast<int>(el)) + "/" +
+                       std::to_string(static_cast<int>(options.seconds)) + " s:";
+    for (std::size_t k = 0; k < classes.size(); ++k) {
+      line += std::string(" ") + classes[k]->name + " " + std::to_string(next[k].load());
     }
-    if (tty) std::fprintf(stderr, "\n");
+    line += ", disagreements " + std::to_string(found.load());
+    std::fprintf(stderr, tty ? "\r%s\033[K" : "%s\n", line.c_str());
   }
-  for (std::thread& th : pool) th.join();
+  if (tty) std::fprintf(stderr, "\n");
+}
 
-  FuzzResult result;
-  result.options = options;
-  for (std::size_t k = 0; k < nc; ++k) {
-    FuzzClassOutcome out;
-    out.name = classes[k]->name;
-    for (unsigned t = 0; t < threads; ++t) out.Add(parts[t][k], options.max_reproducers);
-    result.classes.push_back(std::move(out));
-  }
-
+// Minimises every finding (but the generator's) and writes it as a reproducer into out_dir.
+void WriteFindings(const FuzzOptions& options, std::vector<FuzzClassOutcome>& classes) {
   std::filesystem::create_directories(options.out_dir);
-  for (FuzzClassOutcome& o : result.classes) {
+  for (FuzzClassOutcome& o : classes) {
     for (Finding& f : o.findings) {
       if (options.progress) {
         std::fprintf(stderr, "fuzz: minimising %s case %llu (%s, %zu faces)\n", o.name.c_str(),
@@ -291,8 +281,7 @@ FuzzResult RunFuzzCampaign(const FuzzOptions& options) {
       }
       if (f.check != "generator") {
         f.c = Minimize(f.c, f.check, options.minimize_seconds);
-        const std::vector<CheckResult> rs = RunCase(f.c, CheckOptions{true});
-        for (const CheckResult& r : rs) {
+        for (const CheckResult& r : RunCase(f.c, CheckOptions{true})) {
           if (r.name == f.check && !r.disagreements.empty()) {
             f.detail.clear();
             for (const std::string& d : r.disagreements) f.detail += d + "\n";
@@ -303,6 +292,55 @@ FuzzResult RunFuzzCampaign(const FuzzOptions& options) {
       WriteReproducer(f.file, Reproducer{f.c, f.check, f.detail});
     }
   }
+}
+
+}  // namespace
+
+FuzzResult RunFuzzCampaign(const FuzzOptions& options) {
+  const auto t0 = Clock::now();
+  const std::vector<const FuzzClass*> classes = SelectClasses(options);
+  const std::size_t nc = classes.size();
+  const unsigned threads = std::max(1u, options.threads);
+  std::vector<std::atomic<std::uint64_t>> next(nc);  // the next case index of each class
+  std::atomic<std::uint64_t> found{0};
+  std::vector<std::vector<FuzzClassOutcome>> parts(threads, std::vector<FuzzClassOutcome>(nc));
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options.seconds));
+
+  // Each worker takes the next case of the class that has run the fewest so far.
+  const auto work = [&](unsigned t) {
+    WorkerClock clock;
+    while (Clock::now() < deadline) {
+      std::size_t ci = 0;
+      for (std::size_t k = 1; k < nc; ++k) {
+        if (next[k].load() < next[ci].load()) ci = k;
+      }
+      const std::uint64_t index = next[ci].fetch_add(1);
+      FuzzClassOutcome& o = parts[t][ci];
+      o.name = classes[ci]->name;
+      const auto c0 = Clock::now();
+      FuzzCase c;
+      const std::vector<CheckResult> results =
+          RunGeneratedCase(*classes[ci], options, index, clock, o, &c);
+      if (TallyCase(c, results, options.max_reproducers, o)) found.fetch_add(1);
+      o.seconds += SecondsSince(c0);
+    }
+    ReleaseReferenceCaches();
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
+  if (options.progress) ShowProgress(options, classes, next, found, t0, deadline);
+  for (std::thread& th : pool) th.join();
+
+  FuzzResult result;
+  result.options = options;
+  for (std::size_t k = 0; k < nc; ++k) {
+    FuzzClassOutcome out;
+    out.name = classes[k]->name;
+    for (unsigned t = 0; t < threads; ++t) out.Add(parts[t][k], options.max_reproducers);
+    result.classes.push_back(std::move(out));
+  }
+  WriteFindings(options, result.classes);
   result.seconds = SecondsSince(t0);
   WriteText(options.out_dir / "summary.json", ToJson(result).dump(2) + "\n");
   WriteText(options.out_dir / "summary.md", SummaryMarkdown(result));

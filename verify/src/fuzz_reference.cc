@@ -8,7 +8,6 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Gmpq.h>
 #include <gmp.h>
-#include <mpfr.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include <utility>
 
 #include "nusselt/robust/error.h"
+#include "nusselt/test_support/mpfr_number.h"
 
 namespace nusselt::verify {
 namespace {
@@ -29,33 +29,35 @@ constexpr double kTiny = 0x1p-1074;  // the smallest subnormal
 
 // ---- exact rational vectors --------------------------------------------------------------------
 
-struct QV {
+struct RationalVec {
   Q x, y, z;
 };
-QV Exact(const Vec3& v) { return {Q(v.x), Q(v.y), Q(v.z)}; }
-QV Sub(const QV& a, const QV& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-QV Add(const QV& a, const QV& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-QV Scale(const Q& s, const QV& a) { return {s * a.x, s * a.y, s * a.z}; }
-QV Cross(const QV& a, const QV& b) {
+RationalVec Exact(const Vec3& v) { return {Q(v.x), Q(v.y), Q(v.z)}; }
+RationalVec Sub(const RationalVec& a, const RationalVec& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+RationalVec Add(const RationalVec& a, const RationalVec& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+RationalVec Scale(const Q& s, const RationalVec& a) { return {s * a.x, s * a.y, s * a.z}; }
+RationalVec Cross(const RationalVec& a, const RationalVec& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-Q Dot(const QV& a, const QV& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-const Q& At(const QV& a, int k) { return k == 0 ? a.x : (k == 1 ? a.y : a.z); }
+Q Dot(const RationalVec& a, const RationalVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+const Q& At(const RationalVec& a, int k) { return k == 0 ? a.x : (k == 1 ? a.y : a.z); }
 int SignOf(const Q& q) {
   return CGAL::sign(q) == CGAL::POSITIVE ? 1 : (CGAL::sign(q) == CGAL::NEGATIVE ? -1 : 0);
 }
 
 // The exact vector area 1/2 sum v_i x v_{i+1} (times 2: the factor is irrelevant for the checks
 // below, which compare vector areas computed the same way; tolerances are scaled to match).
-QV TwiceVectorArea(const std::vector<QV>& v) {
-  QV s{Q(0), Q(0), Q(0)};
+RationalVec TwiceVectorArea(const std::vector<RationalVec>& v) {
+  RationalVec s{Q(0), Q(0), Q(0)};
   for (std::size_t i = 0; i < v.size(); ++i) s = Add(s, Cross(v[i], v[(i + 1) % v.size()]));
   return s;
 }
 
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+using robust::IsFinite;
 
 std::string Format(double d) {
   char buf[40];
@@ -71,99 +73,14 @@ std::string Format(std::span<const Vec3> p) {
   return s + "]";
 }
 
-// ---- MPFR, 256 bits ----------------------------------------------------------------------------
+// ---- MPFR, 256 bits (test_support/mpfr_number.h) ----------------------------------------------
 
-constexpr mpfr_prec_t kPrec = 256;
+using test_support::MpfrNumber;
+using test_support::MpfrVec;
 
-class Mp {
- public:
-  Mp() {
-    mpfr_init2(v_, kPrec);
-    mpfr_set_zero(v_, 1);
-  }
-  explicit Mp(const Q& q) {
-    mpfr_init2(v_, kPrec);
-    mpfr_set_q(v_, q.mpq(), MPFR_RNDN);
-  }
-  Mp(const Mp& o) {
-    mpfr_init2(v_, kPrec);
-    mpfr_set(v_, o.v_, MPFR_RNDN);
-  }
-  Mp& operator=(const Mp& o) {
-    if (this != &o) mpfr_set(v_, o.v_, MPFR_RNDN);
-    return *this;
-  }
-  ~Mp() { mpfr_clear(v_); }
-  mpfr_ptr get() { return v_; }
-  mpfr_srcptr get() const { return v_; }
-  double Double() const { return mpfr_get_d(v_, MPFR_RNDN); }
-
- private:
-  mpfr_t v_;
-};
-
-Mp operator+(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_add(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp operator-(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_sub(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp operator*(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_mul(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp operator/(const Mp& a, const Mp& b) {
-  Mp r;
-  mpfr_div(r.get(), a.get(), b.get(), MPFR_RNDN);
-  return r;
-}
-Mp Sqrt(const Mp& a) {
-  Mp r;
-  mpfr_sqrt(r.get(), a.get(), MPFR_RNDN);
-  return r;
-}
-Mp Atan(const Mp& a) {
-  Mp r;
-  mpfr_atan(r.get(), a.get(), MPFR_RNDN);
-  return r;
-}
-Mp Atan2(const Mp& y, const Mp& x) {
-  Mp r;
-  mpfr_atan2(r.get(), y.get(), x.get(), MPFR_RNDN);
-  return r;
-}
-Mp Abs(const Mp& a) {
-  Mp r;
-  mpfr_abs(r.get(), a.get(), MPFR_RNDN);
-  return r;
-}
-Mp One() {
-  Mp r;
-  mpfr_set_ui(r.get(), 1, MPFR_RNDN);
-  return r;
-}
-Mp TwoPi() {
-  Mp r;
-  mpfr_const_pi(r.get(), MPFR_RNDN);
-  mpfr_mul_ui(r.get(), r.get(), 2, MPFR_RNDN);
-  return r;
-}
-bool IsZero(const Mp& a) { return mpfr_zero_p(a.get()) != 0; }
-
-struct MV {
-  Mp x, y, z;
-};
-MV ToMp(const QV& v) { return {Mp(v.x), Mp(v.y), Mp(v.z)}; }
-Mp Dot(const MV& a, const MV& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-MV Unit(const MV& a) {
-  const Mp l = Sqrt(Dot(a, a));
-  return {a.x / l, a.y / l, a.z / l};
-}
+MpfrNumber ToMpfr(const Q& q) { return MpfrNumber(q.mpq()); }
+MpfrVec ToMpfr(const RationalVec& v) { return {ToMpfr(v.x), ToMpfr(v.y), ToMpfr(v.z)}; }
+MpfrNumber TwoPi() { return MpfrNumber(2.0) * test_support::Pi(); }
 
 }  // namespace
 
@@ -171,11 +88,11 @@ MV Unit(const MV& a) {
 
 LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
                                           std::span<const Vec3> polygon) {
-  if (!Finite(x) || !Finite(n)) {
+  if (!IsFinite(x) || !IsFinite(n)) {
     throw Error(ErrorCode::kNonFiniteInput, "ReferenceLoneEmitter: non-finite x or n");
   }
   for (const Vec3& v : polygon) {
-    if (!Finite(v))
+    if (!IsFinite(v))
       throw Error(ErrorCode::kNonFiniteInput, "ReferenceLoneEmitter: non-finite vertex");
   }
   if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) {
@@ -185,8 +102,8 @@ LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
     throw Error(ErrorCode::kDegenerateInput, "ReferenceLoneEmitter: fewer than three vertices");
   }
   LoneEmitterReference out;
-  const QV X = Exact(x), N = Exact(n);
-  std::vector<QV> p;
+  const RationalVec X = Exact(x), N = Exact(n);
+  std::vector<RationalVec> p;
   for (const Vec3& v : polygon) p.push_back(Exact(v));
   // Sides: the counter-clockwise normal is the direction of the vector area.
   const int side = SignOf(Dot(TwiceVectorArea(p), Sub(X, p[0])));
@@ -196,8 +113,8 @@ LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
 
   // The part above the tangent plane, exactly (Sutherland-Hodgman with one plane).
   std::vector<Q> s;
-  for (const QV& v : p) s.push_back(Dot(N, Sub(v, X)));
-  std::vector<QV> c;
+  for (const RationalVec& v : p) s.push_back(Dot(N, Sub(v, X)));
+  std::vector<RationalVec> c;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const std::size_t j = (i + 1) % p.size();
     const int si = SignOf(s[i]), sj = SignOf(s[j]);
@@ -211,12 +128,12 @@ LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
   // nearly pi (a huge polygon passing 1e-150 from x, clipped to the hemisphere) has end
   // directions too close to antipodal for 256 bits once rounded: the reference measured
   // exactly pi where the truth is 2.42 sr.
-  std::vector<QV> e;
+  std::vector<RationalVec> e;
   for (std::size_t i = 0; i < c.size(); ++i) {
-    const QV& a = c[i];
-    const QV& b = c[(i + 1) % c.size()];
+    const RationalVec& a = c[i];
+    const RationalVec& b = c[(i + 1) % c.size()];
     e.push_back(a);
-    const QV da = Sub(a, X), ab = Sub(b, a);
+    const RationalVec da = Sub(a, X), ab = Sub(b, a);
     if (SignOf(Dot(da, Sub(b, X))) >= 0) continue;
     const Q t = -Dot(da, ab) / Dot(ab, ab);
     if (CGAL::sign(t) == CGAL::POSITIVE && t < Q(1)) e.push_back(Add(a, Scale(t, ab)));
@@ -224,41 +141,41 @@ LoneEmitterReference ReferenceLoneEmitter(const Vec3& x, const Vec3& n,
 
   // Lambert's formula and the solid angle in 256 bits, every cross and dot product of the
   // directions formed exactly in rationals and rounded once.
-  std::vector<QV> dq;
-  for (const QV& v : e) dq.push_back(Sub(v, X));
-  std::vector<MV> d, u;
-  for (const QV& v : dq) {
-    d.push_back(ToMp(v));
+  std::vector<RationalVec> dq;
+  for (const RationalVec& v : e) dq.push_back(Sub(v, X));
+  std::vector<MpfrVec> d, u;
+  for (const RationalVec& v : dq) {
+    d.push_back(ToMpfr(v));
     u.push_back(Unit(d.back()));
   }
-  const MV nh = Unit(ToMp(N));
-  Mp ff;
-  std::vector<MV> cross;
-  std::vector<Mp> dots;
+  const MpfrVec nh = Unit(ToMpfr(N));
+  MpfrNumber ff;
+  std::vector<MpfrVec> cross;
+  std::vector<MpfrNumber> dots;
   for (std::size_t i = 0; i < dq.size(); ++i) {
-    const QV& a = dq[i];
-    const QV& b = dq[(i + 1) % dq.size()];
-    cross.push_back(ToMp(Cross(a, b)));
-    dots.push_back(Mp(Dot(a, b)));
-    const Mp len = Sqrt(Dot(cross.back(), cross.back()));
-    if (IsZero(len)) continue;  // a repeated vertex: no edge
-    const Mp gamma = Atan2(len, dots.back());
+    const RationalVec& a = dq[i];
+    const RationalVec& b = dq[(i + 1) % dq.size()];
+    cross.push_back(ToMpfr(Cross(a, b)));
+    dots.push_back(ToMpfr(Dot(a, b)));
+    const MpfrNumber len = Sqrt(Dot(cross.back(), cross.back()));
+    if (len.IsZero()) continue;  // a repeated vertex: no edge
+    const MpfrNumber gamma = Atan2(len, dots.back());
     ff = ff + gamma * Dot(nh, cross.back()) / len;
   }
   ff = ff / TwoPi();
   // Fan from the apex c = the normalised sum of the unit vertex directions, which lies inside
   // the convex spherical polygon (a vertex apex can have a nearly antipodal diagonal), with
   // Omega(c, a, b) = 2 atan2(c . (a x b), |a||b| + a.b + (c.a)|b| + (c.b)|a|) (|c| = 1).
-  MV sum{Mp(), Mp(), Mp()};
-  for (const MV& v : u) sum = MV{sum.x + v.x, sum.y + v.y, sum.z + v.z};
-  const MV apex = Unit(sum);
-  Mp omega;
+  MpfrVec sum{MpfrNumber(), MpfrNumber(), MpfrNumber()};
+  for (const MpfrVec& v : u) sum = MpfrVec{sum.x + v.x, sum.y + v.y, sum.z + v.z};
+  const MpfrVec apex = Unit(sum);
+  MpfrNumber omega;
   for (std::size_t i = 0; i < d.size(); ++i) {
     const std::size_t j = (i + 1) % d.size();
-    const Mp la = Sqrt(Dot(d[i], d[i])), lb = Sqrt(Dot(d[j], d[j]));
-    const Mp det = Dot(apex, cross[i]);
-    const Mp den = la * lb + dots[i] + Dot(apex, d[i]) * lb + Dot(apex, d[j]) * la;
-    const Mp half = Atan2(det, den);
+    const MpfrNumber la = Sqrt(Dot(d[i], d[i])), lb = Sqrt(Dot(d[j], d[j]));
+    const MpfrNumber det = Dot(apex, cross[i]);
+    const MpfrNumber den = la * lb + dots[i] + Dot(apex, d[i]) * lb + Dot(apex, d[j]) * la;
+    const MpfrNumber half = Atan2(det, den);
     omega = omega + half + half;
   }
   out.form_factor = Abs(ff).Double();
@@ -294,7 +211,7 @@ bool ParseRect(const std::vector<Vec3>& f, int k, Rect* r, std::string* why) {
   }
   const int ku = (k + 1) % 3, kv = (k + 2) % 3;
   for (const Vec3& v : f) {
-    if (!Finite(v)) {
+    if (!IsFinite(v)) {
       *why = "has a non-finite vertex";
       return false;
     }
@@ -335,9 +252,9 @@ bool ParseRect(const std::vector<Vec3>& f, int k, Rect* r, std::string* why) {
 
 // 2 pi F(a, b) for the element below a corner of [0, a] x [0, b] at height c (form_factor.h),
 // extended oddly to negative a, b (the formula itself is odd in A and in B).
-Mp TwoPiCornerF(const Q& a, const Q& b, const Q& c) {
-  const Mp A(a / c), B(b / c);
-  const Mp ra = Sqrt(One() + A * A), rb = Sqrt(One() + B * B);
+MpfrNumber TwoPiCornerF(const Q& a, const Q& b, const Q& c) {
+  const MpfrNumber A = ToMpfr(a / c), B = ToMpfr(b / c);
+  const MpfrNumber ra = Sqrt(MpfrNumber(1.0) + A * A), rb = Sqrt(MpfrNumber(1.0) + B * B);
   return A / ra * Atan(B / ra) + B / rb * Atan(A / rb);
 }
 
@@ -348,7 +265,7 @@ std::optional<double> ReferenceParallelRectangles(const Vec3& x, const Vec3& n,
                                                   std::size_t emitter, std::string* why_not) {
   std::string scratch;
   std::string& why = why_not ? *why_not : scratch;
-  if (!Finite(x) || !Finite(n)) {
+  if (!IsFinite(x) || !IsFinite(n)) {
     why = "x or n is not finite";
     return std::nullopt;
   }
@@ -417,7 +334,7 @@ std::optional<double> ReferenceParallelRectangles(const Vec3& x, const Vec3& n,
       return o.u0 <= us[i] && us[i + 1] <= o.u1 && o.v0 <= vs[j] && vs[j + 1] <= o.v1;
     });
   };
-  Mp sum;
+  MpfrNumber sum;
   for (std::size_t j = 0; j + 1 < vs.size(); ++j) {
     std::size_t i = 0;
     while (i + 1 < us.size()) {
@@ -496,21 +413,21 @@ double Norm(const Vec3& v) {
 }
 
 struct CrossingBound {
-  Vec3 beta;  // per-coordinate bound on |q - P*|
-  QV exact;   // P*
+  Vec3 beta;          // per-coordinate bound on |q - P*|
+  RationalVec exact;  // P*
 };
 
 // The exact crossing P* of the edge a -> b (strictly opposite sides) and the bound of the
 // derivation above for a crossing point computed from it (q is needed for the eps |q_k| term).
-CrossingBound BoundFor(const QV& N, const Vec3& mag_n, const Vec3& eta, const Vec3& p0,
+CrossingBound BoundFor(const RationalVec& N, const Vec3& mag_n, const Vec3& eta, const Vec3& p0,
                        const Vec3& a, const Vec3& b, const Vec3& q) {
-  const QV P0 = Exact(p0), Aq = Exact(a), Bq = Exact(b);
-  const QV ea = Sub(Aq, P0), eb = Sub(Bq, P0);
+  const RationalVec P0 = Exact(p0), Aq = Exact(a), Bq = Exact(b);
+  const RationalVec ea = Sub(Aq, P0), eb = Sub(Bq, P0);
   const Q A = Dot(N, ea), B = Dot(N, eb);
   const Q ts = A / (A - B);
   CrossingBound out;
   out.exact = Add(Aq, Scale(ts, Sub(Bq, Aq)));
-  const auto delta = [&](const QV& e) {
+  const auto delta = [&](const RationalVec& e) {
     double s1 = 0.0, s2 = 0.0;
     for (int k = 0; k < 3; ++k) {
       const double ek = std::fabs(CGAL::to_double(At(e, k)));
@@ -549,6 +466,202 @@ bool InAccurateRange(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
   return true;
 }
 
+// The exact reference of one split (CheckSplitAgainstCgal): the polygon, the plane through
+// p0, p1, p2 with its exact normal N = (p1 - p0) x (p2 - p0), each vertex's exact side, and the
+// bound on each coordinate of CircleNormal's rounded normal (constructions.h).
+struct SplitReference {
+  std::span<const Vec3> polygon;
+  Vec3 p0, p1, p2;
+  RationalVec P0, U, W, N;
+  std::vector<Sign> side;
+  std::size_t crossings = 0;
+  Vec3 mag_n, eta;
+  double area_scale = 1.0;  // 2^-e with 2^e above every |coordinate| of polygon and plane points
+
+  // The input vertex i (crossing = false) or the crossing of edge (i, i + 1) of one side's chain.
+  struct Slot {
+    bool crossing;
+    std::size_t i;
+  };
+  // One side's chain as SplitByPlane returned it, matched against the exact one.
+  struct Chain {
+    std::vector<Slot> slots;
+    std::vector<CrossingBound> bounds;  // per position, for crossings
+    std::size_t rotation = 0;           // list[p] stands for slots[(p + rotation) % l]
+    double worst = 0.0;                 // largest |error| / bound of its crossings
+  };
+
+  SplitReference(std::span<const Vec3> poly, const Vec3& a, const Vec3& b, const Vec3& c)
+      : polygon(poly),
+        p0(a),
+        p1(b),
+        p2(c),
+        P0(Exact(a)),
+        U(Sub(Exact(b), P0)),
+        W(Sub(Exact(c), P0)),
+        N(Cross(U, W)) {}
+
+  // Sides by CGAL's exact kernel, checked against the exact normal (a self-check of the
+  // reference's own algebra, which the crossing points use) and against ours. Empty when all
+  // agree, else what differs.
+  std::string ComputeSides(const hemisphere::PlaneSplit& ours) {
+    const std::size_t m = polygon.size();
+    if (ours.sides.size() != m) {
+      return "sides has " + std::to_string(ours.sides.size()) + " entries for " +
+             std::to_string(m) + " vertices";
+    }
+    const Epeck::Point_3 e0(p0.x, p0.y, p0.z), e1(p1.x, p1.y, p1.z), e2(p2.x, p2.y, p2.z);
+    side.resize(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      const CGAL::Orientation o =
+          CGAL::orientation(e0, e1, e2, Epeck::Point_3(polygon[i].x, polygon[i].y, polygon[i].z));
+      side[i] = o == CGAL::POSITIVE ? Sign::Positive
+                                    : (o == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero);
+      if (static_cast<int>(side[i]) != SignOf(Dot(N, Sub(Exact(polygon[i]), P0)))) {
+        return "internal: CGAL::orientation disagrees with the exact normal at vertex " +
+               std::to_string(i);
+      }
+      if (ours.sides[i] != side[i]) {
+        return "side of vertex " + std::to_string(i) + " " + Format(polygon[i]) + ": ours " +
+               robust::SignName(ours.sides[i]) + ", CGAL " + robust::SignName(side[i]);
+      }
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      const int si = static_cast<int>(side[i]), sj = static_cast<int>(side[(i + 1) % m]);
+      if (si * sj < 0) ++crossings;
+    }
+    if (ours.crossings != crossings) {
+      return "crossings: ours " + std::to_string(ours.crossings) + ", exact " +
+             std::to_string(crossings);
+    }
+    return "";
+  }
+
+  // CircleNormal's accuracy (constructions.h), from the exact normal; and the area scale.
+  void ComputeBounds() {
+    const bool accurate = InAccurateRange(p0, p1, p2);
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const double mk = std::fabs(CGAL::to_double(At(U, a) * At(W, b))) +
+                        std::fabs(CGAL::to_double(At(U, b) * At(W, a)));
+      mag_n[k] = std::fabs(CGAL::to_double(At(N, k)));
+      eta[k] = 2.0 * kEps * mag_n[k] + (accurate ? 0x1p-100 : 8.0 * kEps) * mk + kTiny;
+    }
+    double mc = 0.0;
+    for (const Vec3& v : polygon)
+      mc = std::fmax(mc, std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z))));
+    for (const Vec3* v : {&p0, &p1, &p2})
+      mc = std::fmax(mc, std::fmax(std::fabs(v->x), std::fmax(std::fabs(v->y), std::fabs(v->z))));
+    int e = 0;
+    if (mc > 0.0) std::frexp(mc, &e);
+    area_scale = std::ldexp(1.0, -e);
+  }
+
+  // The slots of the chain that keeps side `keep` (+1 front, -1 back), in input order.
+  std::vector<Slot> Slots(int keep) const {
+    const std::size_t m = polygon.size();
+    std::vector<Slot> slots;
+    for (std::size_t i = 0; i < m; ++i) {
+      const int si = static_cast<int>(side[i]), sj = static_cast<int>(side[(i + 1) % m]);
+      if (si * keep >= 0) slots.push_back({false, i});
+      if (si * sj < 0) slots.push_back({true, i});
+    }
+    return slots;
+  }
+
+  // Whether `list` (one side of ours) is the chain `slots` starting at rotation r: input vertices
+  // equal, crossings within their bound. Fills bounds and *worst; on a mismatch at rotation 0,
+  // *mismatch says where.
+  bool MatchesAt(const std::vector<Vec3>& list, const char* name, const std::vector<Slot>& slots,
+                 std::size_t r, std::vector<CrossingBound>& bounds, double* worst,
+                 std::string* mismatch) const {
+    const std::size_t l = slots.size(), m = polygon.size();
+    double w = 0.0;
+    for (std::size_t p = 0; p < l; ++p) {
+      const Slot& s = slots[(p + r) % l];
+      const Vec3& q = list[p];
+      const std::string at = std::string(name) + "[" + std::to_string(p) + "]";
+      if (!s.crossing) {
+        if (q == polygon[s.i]) continue;
+        if (r == 0) {
+          *mismatch = at + " = " + Format(q) + ", expected input vertex " + std::to_string(s.i) +
+                      " " + Format(polygon[s.i]);
+        }
+        return false;
+      }
+      const std::size_t j = (s.i + 1) % m;
+      if (!IsFinite(q)) {
+        if (r == 0) *mismatch = at + " is not finite";
+        return false;
+      }
+      CrossingBound cb = BoundFor(N, mag_n, eta, p0, polygon[s.i], polygon[j], q);
+      for (int k = 0; k < 3; ++k) {
+        const double err = std::fabs(CGAL::to_double(Q(q[k]) - At(cb.exact, k)));
+        const double ratio = cb.beta[k] > 0.0
+                                 ? err / cb.beta[k]
+                                 : (err > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+        w = std::max(w, ratio);
+        if (!(ratio <= 1.0)) {
+          if (r == 0) {
+            *mismatch = at + " = " + Format(q) + ", crossing of edge " + std::to_string(s.i) +
+                        " -> " + std::to_string(j) + ": coordinate " + std::to_string(k) +
+                        " off the exact crossing by " + Format(err) + " > bound " +
+                        Format(cb.beta[k]) + " (ratio " + Format(ratio) + ")";
+          }
+          return false;
+        }
+      }
+      bounds[p] = std::move(cb);
+    }
+    *worst = w;
+    return true;
+  }
+
+  // Matches one side's list against its exact chain, trying every rotation (0 first:
+  // SplitByPlane starts at vertex 0). Empty when it matches, else what differs (rotation 0's
+  // first mismatch when no rotation matches).
+  std::string MatchChain(const std::vector<Vec3>& list, int keep, Chain* chain) const {
+    const char* name = keep > 0 ? "front" : "back";
+    chain->slots = Slots(keep);
+    const std::size_t l = chain->slots.size();
+    if (list.size() != l) {
+      return std::string(name) + " has " + std::to_string(list.size()) + " vertices, expected " +
+             std::to_string(l);
+    }
+    chain->bounds.assign(l, CrossingBound{});
+    std::string first_mismatch;
+    for (std::size_t r = 0; r < l; ++r) {
+      if (MatchesAt(list, name, chain->slots, r, chain->bounds, &chain->worst, &first_mismatch)) {
+        chain->rotation = r;
+        return "";
+      }
+    }
+    if (l == 0) return "";
+    return first_mismatch.empty() ? std::string(name) + ": no rotation matches" : first_mismatch;
+  }
+
+  // The area tolerance a matched chain contributes: each crossing's bound times the length of
+  // the chord through it, scaled by 2^-2e (area_scale) so that products of two lengths at
+  // |coordinates| up to 2^1023 stay finite.
+  double AreaTolerance(const std::vector<Vec3>& list, const Chain& chain) const {
+    const std::size_t l = chain.slots.size();
+    const auto crossing_at = [&](std::size_t p) {
+      return chain.slots[(p + chain.rotation) % l].crossing;
+    };
+    const auto beta_norm = [&](std::size_t p) {
+      return crossing_at(p) ? Norm(chain.bounds[p].beta) : 0.0;
+    };
+    double tol = 0.0;
+    for (std::size_t p = 0; p < l; ++p) {
+      if (!crossing_at(p)) continue;
+      const std::size_t pp = (p + l - 1) % l, pn = (p + 1) % l;
+      tol += (Norm(chain.bounds[p].beta) * area_scale) *
+             ((Norm(list[pn] - list[pp]) + beta_norm(pp) + beta_norm(pn)) * area_scale);
+    }
+    return tol;
+  }
+};
+
 }  // namespace
 
 SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
@@ -561,184 +674,51 @@ SplitCheck CheckSplitAgainstCgal(std::span<const Vec3> polygon, const Vec3& p0, 
     out.detail = what + inputs;
     return out;
   };
-  const std::size_t m = polygon.size();
-  if (!Finite(p0) || !Finite(p1) || !Finite(p2)) return fail("non-finite plane point");
+  if (!IsFinite(p0) || !IsFinite(p1) || !IsFinite(p2)) return fail("non-finite plane point");
   for (const Vec3& v : polygon) {
-    if (!Finite(v)) return fail("non-finite polygon vertex");
+    if (!IsFinite(v)) return fail("non-finite polygon vertex");
   }
-  // Sides, by CGAL's exact kernel; the same signs from the exact normal below (a self-check of
-  // the reference's own algebra, which the crossing points use).
-  const Epeck::Point_3 e0(p0.x, p0.y, p0.z), e1(p1.x, p1.y, p1.z), e2(p2.x, p2.y, p2.z);
-  const QV P0 = Exact(p0);
-  const QV U = Sub(Exact(p1), P0), W = Sub(Exact(p2), P0);
-  const QV N = Cross(U, W);
-  if (ours.sides.size() != m) {
-    return fail("sides has " + std::to_string(ours.sides.size()) + " entries for " +
-                std::to_string(m) + " vertices");
-  }
-  std::vector<Sign> side(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    const CGAL::Orientation o =
-        CGAL::orientation(e0, e1, e2, Epeck::Point_3(polygon[i].x, polygon[i].y, polygon[i].z));
-    side[i] =
-        o == CGAL::POSITIVE ? Sign::Positive : (o == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero);
-    if (static_cast<int>(side[i]) != SignOf(Dot(N, Sub(Exact(polygon[i]), P0)))) {
-      return fail("internal: CGAL::orientation disagrees with the exact normal at vertex " +
-                  std::to_string(i));
-    }
-    if (ours.sides[i] != side[i]) {
-      return fail("side of vertex " + std::to_string(i) + " " + Format(polygon[i]) + ": ours " +
-                  robust::SignName(ours.sides[i]) + ", CGAL " + robust::SignName(side[i]));
-    }
-  }
-  std::size_t crossings = 0;
-  for (std::size_t i = 0; i < m; ++i) {
-    const int si = static_cast<int>(side[i]), sj = static_cast<int>(side[(i + 1) % m]);
-    if (si * sj < 0) ++crossings;
-  }
-  if (ours.crossings != crossings) {
-    return fail("crossings: ours " + std::to_string(ours.crossings) + ", exact " +
-                std::to_string(crossings));
-  }
+  SplitReference ref(polygon, p0, p1, p2);
+  if (const std::string why = ref.ComputeSides(ours); !why.empty()) return fail(why);
+  ref.ComputeBounds();
 
-  // CircleNormal's accuracy (constructions.h), from the exact normal.
-  const bool accurate = InAccurateRange(p0, p1, p2);
-  Vec3 mag_n, eta;
-  for (int k = 0; k < 3; ++k) {
-    const int a = (k + 1) % 3, b = (k + 2) % 3;
-    const double mk = std::fabs(CGAL::to_double(At(U, a) * At(W, b))) +
-                      std::fabs(CGAL::to_double(At(U, b) * At(W, a)));
-    mag_n[k] = std::fabs(CGAL::to_double(At(N, k)));
-    eta[k] = 2.0 * kEps * mag_n[k] + (accurate ? 0x1p-100 : 8.0 * kEps) * mk + kTiny;
-  }
-
-  // The expected chains: input vertex i (crossing = false) or the crossing of edge (i, i+1).
-  struct Slot {
-    bool crossing;
-    std::size_t i;
-  };
-  QV va_residual{Q(0), Q(0), Q(0)};  // VA2(front*) + VA2(back*)
-  QV va_ours{Q(0), Q(0), Q(0)};      // VA2(front) + VA2(back)
+  // Each side's chain matched, its vector area (ours, and with the exact crossings) summed.
+  RationalVec va_residual{Q(0), Q(0), Q(0)};  // VA2(front*) + VA2(back*)
+  RationalVec va_ours{Q(0), Q(0), Q(0)};      // VA2(front) + VA2(back)
   double tol = 0.0;
-  // 2^-e with 2^e above every |coordinate| of the polygon and the plane points (see below).
-  double area_scale = 1.0;
-  {
-    double mc = 0.0;
-    for (const Vec3& v : polygon)
-      mc = std::fmax(mc, std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z))));
-    for (const Vec3* v : {&p0, &p1, &p2})
-      mc = std::fmax(mc, std::fmax(std::fabs(v->x), std::fmax(std::fabs(v->y), std::fabs(v->z))));
-    int e = 0;
-    if (mc > 0.0) std::frexp(mc, &e);
-    area_scale = std::ldexp(1.0, -e);
-  }
   for (const int keep : {1, -1}) {
     const std::vector<Vec3>& list = keep > 0 ? ours.front : ours.back;
-    const char* name = keep > 0 ? "front" : "back";
-    std::vector<Slot> slots;
-    for (std::size_t i = 0; i < m; ++i) {
-      const int si = static_cast<int>(side[i]), sj = static_cast<int>(side[(i + 1) % m]);
-      if (si * keep >= 0) slots.push_back({false, i});
-      if (si * sj < 0) slots.push_back({true, i});
-    }
-    const std::size_t l = slots.size();
-    if (list.size() != l) {
-      return fail(std::string(name) + " has " + std::to_string(list.size()) +
-                  " vertices, expected " + std::to_string(l));
-    }
+    SplitReference::Chain chain;
+    if (const std::string why = ref.MatchChain(list, keep, &chain); !why.empty()) return fail(why);
+    const std::size_t l = chain.slots.size();
     if (l == 0) continue;
-    // Try rotations (0 first: SplitByPlane starts at vertex 0); report rotation 0's first
-    // mismatch when none matches.
-    std::string first_mismatch;
-    std::vector<CrossingBound> bounds(l);
-    std::size_t matched = l;
-    double worst = 0.0;
-    for (std::size_t r = 0; r < l && matched == l; ++r) {
-      bool ok = true;
-      double w = 0.0;
-      for (std::size_t p = 0; p < l && ok; ++p) {
-        const Slot& s = slots[(p + r) % l];
-        const Vec3& q = list[p];
-        if (!s.crossing) {
-          ok = q == polygon[s.i];
-          if (!ok && r == 0) {
-            first_mismatch = std::string(name) + "[" + std::to_string(p) + "] = " + Format(q) +
-                             ", expected input vertex " + std::to_string(s.i) + " " +
-                             Format(polygon[s.i]);
-          }
-          continue;
-        }
-        const std::size_t j = (s.i + 1) % m;
-        if (!Finite(q)) {
-          ok = false;
-          if (r == 0)
-            first_mismatch = std::string(name) + "[" + std::to_string(p) + "] is not finite";
-          continue;
-        }
-        CrossingBound cb = BoundFor(N, mag_n, eta, p0, polygon[s.i], polygon[j], q);
-        for (int k = 0; k < 3 && ok; ++k) {
-          const double err = std::fabs(CGAL::to_double(Q(q[k]) - At(cb.exact, k)));
-          const double ratio = cb.beta[k] > 0.0
-                                   ? err / cb.beta[k]
-                                   : (err > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
-          w = std::max(w, ratio);
-          if (!(ratio <= 1.0)) {
-            ok = false;
-            if (r == 0) {
-              first_mismatch = std::string(name) + "[" + std::to_string(p) + "] = " + Format(q) +
-                               ", crossing of edge " + std::to_string(s.i) + " -> " +
-                               std::to_string(j) + ": coordinate " + std::to_string(k) +
-                               " off the exact crossing by " + Format(err) + " > bound " +
-                               Format(cb.beta[k]) + " (ratio " + Format(ratio) + ")";
-            }
-          }
-        }
-        bounds[p] = std::move(cb);
-      }
-      if (ok) matched = r, worst = w;
-    }
-    if (matched == l) {
-      return fail(first_mismatch.empty() ? std::string(name) + ": no rotation matches"
-                                         : first_mismatch);
-    }
-    out.worst_error_over_bound = std::max(out.worst_error_over_bound, worst);
-    // Area bookkeeping on the matched chain.
-    std::vector<QV> chain_ours, chain_exact;
+    out.worst_error_over_bound = std::max(out.worst_error_over_bound, chain.worst);
+    std::vector<RationalVec> chain_ours, chain_exact;
     for (std::size_t p = 0; p < l; ++p) {
-      const Slot& s = slots[(p + matched) % l];
+      const bool crossing = chain.slots[(p + chain.rotation) % l].crossing;
       chain_ours.push_back(Exact(list[p]));
-      chain_exact.push_back(s.crossing ? bounds[p].exact : Exact(list[p]));
+      chain_exact.push_back(crossing ? chain.bounds[p].exact : Exact(list[p]));
     }
     va_ours = Add(va_ours, TwiceVectorArea(chain_ours));
     va_residual = Add(va_residual, TwiceVectorArea(chain_exact));
-    for (std::size_t p = 0; p < l; ++p) {
-      if (!slots[(p + matched) % l].crossing) continue;
-      const std::size_t pp = (p + l - 1) % l, pn = (p + 1) % l;
-      const auto beta_norm = [&](std::size_t i) {
-        return slots[(i + matched) % l].crossing ? Norm(bounds[i].beta) : 0.0;
-      };
-      // Scaled by 2^-2e (area_scale) so that products of two lengths at |coordinates| up to
-      // 2^1023 stay finite; dn below is scaled the same way, exactly.
-      tol += (Norm(bounds[p].beta) * area_scale) *
-             ((Norm(list[pn] - list[pp]) + beta_norm(pp) + beta_norm(pn)) * area_scale);
-    }
+    tol += ref.AreaTolerance(list, chain);
   }
   // R = VA2(front*) + VA2(back*) - VA2(polygon), exactly: the chords between the points on the
   // plane (vertices with side 0 and crossings) close a polygon of such points; with at most two
   // of them it is traversed back and forth and R = 0 (a self-check of the reference).
-  std::vector<QV> poly;
+  std::vector<RationalVec> poly;
   for (const Vec3& v : polygon) poly.push_back(Exact(v));
-  const QV residual = Sub(va_residual, TwiceVectorArea(poly));
-  const std::size_t on_plane =
-      crossings + static_cast<std::size_t>(std::count(side.begin(), side.end(), Sign::Zero));
+  const RationalVec residual = Sub(va_residual, TwiceVectorArea(poly));
+  const std::size_t on_plane = ref.crossings + static_cast<std::size_t>(std::count(
+                                                   ref.side.begin(), ref.side.end(), Sign::Zero));
   if (on_plane <= 2 &&
       (SignOf(residual.x) != 0 || SignOf(residual.y) != 0 || SignOf(residual.z) != 0)) {
     return fail("internal: the exact split does not conserve the vector area");
   }
   // |VA2(front) + VA2(back) - VA2(polygon) - R| <= T (derivation above).
-  QV diff = Sub(va_ours, va_residual);
-  const Q scale2 = Q(area_scale) * Q(area_scale);
-  diff = QV{diff.x * scale2, diff.y * scale2, diff.z * scale2};
+  RationalVec diff = Sub(va_ours, va_residual);
+  const Q scale2 = Q(ref.area_scale) * Q(ref.area_scale);
+  diff = RationalVec{diff.x * scale2, diff.y * scale2, diff.z * scale2};
   const double dn =
       Norm(Vec3(CGAL::to_double(diff.x), CGAL::to_double(diff.y), CGAL::to_double(diff.z)));
   tol = tol * (1.0 + 0x1p-20) + kTiny;

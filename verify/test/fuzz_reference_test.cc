@@ -162,8 +162,8 @@ TEST(LoneEmitterReference, BackFacingAndEdgeOn) {
 // A square of half-size 1e150 passing 1e-150 below x: seen from x it is the lower hemisphere
 // (to 1e-300), so clipped to the hemisphere of a normal tilted by alpha from +z it is a lune of
 // angle alpha, with solid angle 2 alpha and form factor (1 - cos alpha) / 2. Its two horizon
-// vertices are antipodal to within 1e-300: the reference measured exactly pi here before its long
-// edges were cut (found by the fuzz campaign on a 1e151 triangle).
+// vertices are antipodal to within 1e-300, so the reference must cut its long edges to measure it
+// (as verify/regressions/near-huge-lone-emitter-full-sphere.json needs too).
 TEST(LoneEmitterReference, HugePolygonGrazingXIsALune) {
   const double big = 1e150;
   const std::vector<Vec3> square = {Vec3(-big, -0.75 * big, 0), Vec3(0.75 * big, -big, 0),
@@ -569,9 +569,10 @@ TEST(SplitCheck, PlainDoubleNormalIsCaughtOnSliverSplitters) {
   EXPECT_GT(caught, tried * 9 / 10) << caught << " of " << tried;
 }
 
-// Coordinates near 1e52 with a vertex a few ulps from the plane: the bound's evaluation overflowed
-// there (|A - B|^2 ~ 1e311) and came out far too tight, so a correct split "disagreed" (found by
-// the fuzz campaign). The bound holds and still catches a crossing moved by a little more than it.
+// Coordinates near 1e52 with a vertex a few ulps from the plane, where |A - B|^2 ~ 1e311 would
+// overflow: the bound is evaluated dividing before multiplying, holds, and still catches a
+// crossing moved by a little more than it
+// (verify/regressions/near-scale-ulps-split-crossing-bound.json).
 TEST(SplitCheck, BoundAtLargeScaleWithAVertexNearThePlane) {
   const SplitCase k{
       {Vec3(0x1.5800000000003p+173, 0x0p+0, 0x1.4p+171), Vec3(0x1.6p+171, 0x1p+172, 0x1.4p+171),

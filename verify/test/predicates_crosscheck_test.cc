@@ -795,11 +795,26 @@ TEST(StageCounters, AddUpToCalls) {
   EXPECT_EQ(s.plane_side.total(), plane);
   EXPECT_EQ(s.implicit_side.total(), implicit);
   EXPECT_EQ(s.compare_along_arc.total(), compare);
-  // Every stage is reached on this mix.
-  for (const StageCounts* c : {&s.orient, &s.plane_side, &s.implicit_side}) {
-    EXPECT_GT(c->triage, 0u);
-    EXPECT_GT(c->shortcut + c->refine + c->expansion, 0u);
-    EXPECT_GT(c->gmp, 0u);
+  // Every stage of every predicate is reached on this mix, each on its own (PlaneSide has no
+  // refine stage); robust/test/stages_test.cc's StagesReached tests each on a built input.
+  const struct {
+    const char* name;
+    const StageCounts& c;
+    bool has_refine;
+  } predicates[] = {{"orient", s.orient, true},
+                    {"plane_side", s.plane_side, false},
+                    {"implicit_side", s.implicit_side, true},
+                    {"compare_along_arc", s.compare_along_arc, true}};
+  for (const auto& p : predicates) {
+    EXPECT_GT(p.c.triage, 0u) << p.name;
+    EXPECT_GT(p.c.shortcut, 0u) << p.name;
+    if (p.has_refine) {
+      EXPECT_GT(p.c.refine, 0u) << p.name;
+    } else {
+      EXPECT_EQ(p.c.refine, 0u) << p.name;
+    }
+    EXPECT_GT(p.c.expansion, 0u) << p.name;
+    EXPECT_GT(p.c.gmp, 0u) << p.name;
   }
   robust::PredicateStats sum = s;
   sum += s;

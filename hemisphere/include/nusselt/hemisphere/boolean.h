@@ -1,6 +1,12 @@
 // nusselt/hemisphere/boolean.h — exact boolean operations (intersection, difference, union) of
 // general spherical regions seen from x: non-convex, with holes, in several pieces (paper §3.3,
-// the Weiler–Atherton step, ARCHITECTURE.md "Where other clippers break").
+// the Weiler–Atherton step, docs/ARCHITECTURE.md "Where other clippers break").
+//
+// Who uses it: embedders that need general set operations on the sphere (clipping one visible
+// region by another, silhouettes, regions of several pieces), and the tests and harnesses that
+// check the convex pipeline against it. The per-pixel pipeline does not: it clips convex pieces
+// with ClipToHemisphere and CoverageBsp (coverage.h), whose splits by one great circle at a time
+// (convex_polygon.h Split) are cheaper; both decide with the same predicates.
 //
 // ## Regions
 //
@@ -150,9 +156,10 @@ Region Union(const Vec3& x, const Region& a, const Region& b);
 
 // ## Point location (exact)
 
-enum class Location { kOutside, kInside, kBoundary };
+// Where a point lies w.r.t. a region: outside it, in its interior, or on its boundary.
+enum class PointInRegion { kOutside, kInside, kBoundary };
 // Where the point q (explicit or implicit) lies w.r.t. the valid region r.
-Location Locate(const Vec3& x, const Region& r, const SphericalVertex& q);
+PointInRegion Locate(const Vec3& x, const Region& r, const SphericalVertex& q);
 
 // ## Measurement (rounded; decides nothing)
 

@@ -38,7 +38,7 @@ struct SphericalVertex {
     v.p = p;
     return v;
   }
-  static SphericalVertex Implicit(const GreatCircle& c1, const GreatCircle& c2, int sign) {
+  static SphericalVertex Implicit(const GreatCircle& c1, const GreatCircle& c2, Sign sign) {
     SphericalVertex v;
     v.is_explicit = false;
     v.c1 = c1;
@@ -51,7 +51,7 @@ struct SphericalVertex {
   Vec3 p{0.0};
   GreatCircle c1 = GreatCircle::Plane(Vec3(0.0));
   GreatCircle c2 = GreatCircle::Plane(Vec3(0.0));
-  int sign = 1;
+  Sign sign = Sign::Positive;  // of an implicit point: which of the two intersections (never Zero)
 
   // Exact side of this vertex w.r.t. circle c seen from x.
   Sign SideOf(const Vec3& x, const GreatCircle& c) const;
@@ -74,22 +74,23 @@ struct ConvexPolygon {
 // every edge longer than 2 pi / 3 one more direction, the midpoint of the arc placed on the edge's
 // own circle. Measure and SolidAngle rebuild each edge's great circle from its two end directions,
 // which loses the circle as they approach antipodal (relative error about eps / sin of the edge's
-// length): a triangle 1 ulp from x, clipped to the hemisphere, has a horizon edge of nearly pi
-// and measured 3.87 sr instead of 3.75 (found by the fuzz campaign). The midpoint comes from the
-// circle's accurately rounded normal instead, so both halves are well-conditioned. `edges[i]`
+// length); the midpoint comes from the circle's accurately rounded normal instead, so both halves
+// are well-conditioned (pinned by verify/regressions/near-ulps-room-covered-1.0088.json and the
+// test Irradiance.HugePolygonGrazingXIsALune). `edges[i]`
 // runs from vertices[i] to vertices[i + 1] with the interior on its positive side (as in
 // ConvexPolygon and boolean.h's Loop).
 std::vector<Vec3> MeasureDirections(const Vec3& x, const std::vector<SphericalVertex>& vertices,
                                     const std::vector<GreatCircle>& edges);
 
-// Where a polygon lies w.r.t. a circle.
-enum class Placement { kPositive, kNegative, kBoth, kOn };
+// Which sides of a great circle a polygon has vertices strictly on: only the positive one, only
+// the negative one, both (the circle cuts it), or neither (every vertex on the circle).
+enum class PolygonSide { kPositive, kNegative, kStraddles, kOnCircle };
 
 // Classifies the polygon by the exact sides of its vertices: kPositive when no vertex is strictly
-// negative and one is strictly positive, kNegative symmetrically, kBoth when vertices lie
-// strictly on both sides, kOn when all lie on the circle (a zero-area polygon).
-Placement Classify(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c,
-                   std::vector<Sign>* sides = nullptr);
+// negative and one is strictly positive, kNegative symmetrically, kStraddles when vertices lie
+// strictly on both sides, kOnCircle when all lie on the circle (a zero-area polygon).
+PolygonSide Classify(const Vec3& x, const ConvexPolygon& p, const GreatCircle& c,
+                     std::vector<Sign>* sides = nullptr);
 
 // Splits p by circle c into the part on its positive side and the part on its negative side
 // (either may be empty). The new vertices are implicit points edge x c; the new edges lie on c

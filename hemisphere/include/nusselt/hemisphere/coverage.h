@@ -1,5 +1,5 @@
 // nusselt/hemisphere/coverage.h — the covered region of the hemisphere above x as a spherical
-// BSP (paper §3.3, ARCHITECTURE.md "hemisphere/").
+// BSP (paper §3.3, docs/ARCHITECTURE.md "hemisphere/").
 //
 // Polygons are inserted front to back. Each is filtered down the tree of splitting circles
 // (edges of the polygons inserted before it, and the horizon); the pieces that reach empty cells

@@ -52,6 +52,8 @@
 // with c on the positive side, the directions to a and b turn counter-clockwise from a to b.
 #pragma once
 
+#include <cmath>
+
 #include <glm/vec3.hpp>
 
 #include "nusselt/robust/sign.h"
@@ -59,6 +61,12 @@
 namespace nusselt::robust {
 
 using Vec3 = glm::dvec3;
+
+// True when no coordinate of v is a NaN or an infinity: what every predicate requires of its
+// arguments (the library's one finiteness test; predicates throw kNonFiniteInput otherwise).
+inline bool IsFinite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // A great circle through the projection centre x (the centre is passed to each predicate, so one
 // GreatCircle value means the same plane for every x only in the Plane case).

@@ -25,10 +25,6 @@ std::string Reason(const Error& e) {
   return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
 // Neumaier's compensated sum: the error does not grow with the number of fragments.
 class CompensatedSum {
  public:
@@ -63,7 +59,7 @@ std::vector<ScenePolygon> Pieces(std::span<const Face> faces,
   }
   std::vector<ScenePolygon> pieces;
   for (std::size_t k = 0; k < faces.size(); ++k) {
-    if (!Finite(radiosity[k].front) || !Finite(radiosity[k].back)) {
+    if (!robust::IsFinite(radiosity[k].front) || !robust::IsFinite(radiosity[k].back)) {
       throw Error(ErrorCode::kNonFiniteInput, FaceName(faces[k], k) + ": non-finite radiosity");
     }
     std::vector<std::vector<Vec3>> convex;
@@ -97,7 +93,7 @@ ExactScene::ExactScene(std::span<const Face> faces, std::span<const SideRadiosit
 
 PointIrradiance Irradiance(const ExactScene& scene, const Vec3& x, const Vec3& n,
                            const IrradianceOptions& options) {
-  if (!Finite(x) || !Finite(n)) {
+  if (!robust::IsFinite(x) || !robust::IsFinite(n)) {
     throw Error(ErrorCode::kNonFiniteInput, "Irradiance: non-finite point or normal");
   }
   if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) {

@@ -68,10 +68,6 @@ void Expect(bool ok, const std::string& what) {
   if (!ok) Fail(what);
 }
 
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
 // The per-process folder, removed at exit.
 const fs::path& Folder() {
   static const fs::path dir = [] {
@@ -138,7 +134,8 @@ bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* sc
 void CheckScene(const sc::Scene& s, const std::string& path, const sc::LoadOptions& options,
                 bool strict) {
   for (const sc::Material& m : s.materials) {
-    Expect(Finite(m.reflectance) && Finite(m.emission), "non-finite Kd or Ke accepted");
+    Expect(nusselt::robust::IsFinite(m.reflectance) && nusselt::robust::IsFinite(m.emission),
+           "non-finite Kd or Ke accepted");
     Expect(m.reflectance.x >= 0 && m.reflectance.y >= 0 && m.reflectance.z >= 0,
            "negative Kd accepted");
     Expect(m.reflectance.x <= 1 && m.reflectance.y <= 1 && m.reflectance.z <= 1,
@@ -150,7 +147,8 @@ void CheckScene(const sc::Scene& s, const std::string& path, const sc::LoadOptio
     const sc::Face& f = s.faces[k];
     const std::string name = "face " + std::to_string(k) + ": ";
     Expect(f.vertices.size() >= 3, name + "fewer than 3 vertices");
-    for (const Vec3& v : f.vertices) Expect(Finite(v), name + "non-finite vertex accepted");
+    for (const Vec3& v : f.vertices)
+      Expect(nusselt::robust::IsFinite(v), name + "non-finite vertex accepted");
     Expect(f.material >= -1 && f.material < static_cast<int>(s.materials.size()),
            name + "material index out of range");
     Expect(f.where.file == path && f.where.line >= 1, name + "no file and line");
@@ -184,7 +182,7 @@ Vec3 QueryPoint(const sc::Scene& s) {
   Vec3 x = mid;
   for (const Vec3& o : offsets) {
     x = mid + o * glm::max(half, Vec3(1e-3 * (half.x + half.y + half.z)));
-    if (!Finite(x)) continue;
+    if (!nusselt::robust::IsFinite(x)) continue;
     bool off = true;
     for (const sc::Face& f : s.faces) {
       // x lies in the face's plane iff it is coplanar with every three consecutive vertices
@@ -204,14 +202,14 @@ Vec3 QueryPoint(const sc::Scene& s) {
 void CheckIrradiance(const sc::Scene& s) {
   if (s.faces.empty() || s.faces.size() > 64) return;
   const Vec3 x = QueryPoint(s);
-  if (!Finite(x)) return;
+  if (!nusselt::robust::IsFinite(x)) return;
   try {
     const sc::ExactScene scene(s, sc::DirectRadiosity(s));
     for (const Vec3& n : {Vec3(0.0, 0.0, 1.0), Vec3(0.3, -1.0, 0.2)}) {
       const sc::PointIrradiance r = sc::Irradiance(scene, x, n);
       Expect(r.covered >= -1e-12 && r.covered <= 1.0 + 1e-12,
              "covered out of [0, 1]: " + std::to_string(r.covered));
-      Expect(Finite(r.H), "H not finite");
+      Expect(nusselt::robust::IsFinite(r.H), "H not finite");
     }
   } catch (const nusselt::Error& e) {
     // Every face was validated by the loader, so nothing may be refused here, whatever the range

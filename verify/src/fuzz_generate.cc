@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "nusselt/test_support/shapes.h"
 #include "rng.h"
 
 namespace nusselt::verify {
@@ -26,8 +27,10 @@ constexpr std::uint64_t kTagInterpenetrating = 0x696e746572706e74ULL;
 constexpr std::uint64_t kTagNear = 0x6e656172ULL;
 constexpr std::uint64_t kTagScene = 0x7363656e65ULL;
 
-double G4(Rng& r, int lo, int hi) { return r.Int(lo, hi) * 0x1p-4; }
-double G3(Rng& r, int lo, int hi) { return r.Int(lo, hi) * 0.125; }
+// A uniform multiple of 1/16 (1/8) in [lo/16, hi/16] ([lo/8, hi/8]): exact in doubles, so the
+// generated configurations are exactly coplanar or touching where they are meant to be.
+double Sixteenths(Rng& r, int lo, int hi) { return r.Int(lo, hi) * 0x1p-4; }
+double Eighths(Rng& r, int lo, int hi) { return r.Int(lo, hi) * 0.125; }
 
 struct Frame {
   Vec3 o, e1, e2;
@@ -44,7 +47,9 @@ Frame AxisFrame(const Vec3& o, int k, int s) {
   return f;
 }
 
-Vec3 GridPoint(Rng& r, int lo, int hi) { return Vec3(G3(r, lo, hi), G3(r, lo, hi), G3(r, lo, hi)); }
+Vec3 GridPoint(Rng& r, int lo, int hi) {
+  return Vec3(Eighths(r, lo, hi), Eighths(r, lo, hi), Eighths(r, lo, hi));
+}
 
 Frame RandomFrame(Rng& r) {
   const Vec3 o = GridPoint(r, -16, 16);
@@ -100,7 +105,7 @@ std::vector<Vec3> RandomHull(Rng& r, const Frame& f, double cu, double cv, int s
     std::vector<std::pair<double, double>> p;
     const int k = r.Int(3, 7);
     for (int i = 0; i < k; ++i) {
-      p.emplace_back(cu + G4(r, -spread, spread), cv + G4(r, -spread, spread));
+      p.emplace_back(cu + Sixteenths(r, -spread, spread), cv + Sixteenths(r, -spread, spread));
     }
     const auto h = Hull(p);
     if (h.empty()) continue;
@@ -114,16 +119,16 @@ struct UvRect {
   double u0, u1, v0, v1;
 };
 UvRect RandomUvRect(Rng& r, int lo, int hi) {
-  const double u0 = G4(r, lo, hi - 2), v0 = G4(r, lo, hi - 2);
-  return UvRect{u0, u0 + G4(r, 2, hi - lo), v0, v0 + G4(r, 2, hi - lo)};
+  const double u0 = Sixteenths(r, lo, hi - 2), v0 = Sixteenths(r, lo, hi - 2);
+  return UvRect{u0, u0 + Sixteenths(r, 2, hi - lo), v0, v0 + Sixteenths(r, 2, hi - lo)};
 }
 
 // A viewpoint seen from a plane frame: in the plane (h = 0) or off it on the grid, sometimes
 // moved off the grid by random doubles.
 Vec3 ViewpointNear(Rng& r, const Frame& f, bool in_plane) {
-  Vec3 x = f.P(G4(r, -40, 40), G4(r, -40, 40));
+  Vec3 x = f.P(Sixteenths(r, -40, 40), Sixteenths(r, -40, 40));
   if (in_plane) return x;
-  const double h = G3(r, 1, 24) * (r.Chance(1, 2) ? 1 : -1);
+  const double h = Eighths(r, 1, 24) * (r.Chance(1, 2) ? 1 : -1);
   x += h * f.N();
   if (r.Chance(1, 3)) x += Vec3(r.Range(-0.5, 0.5), r.Range(-0.5, 0.5), r.Range(-0.5, 0.5));
   return x;
@@ -153,25 +158,7 @@ Vec3 RandomNormal(Rng& r, const Vec3& hint) {
 
 // Axis-aligned box [lo, hi], faces facing out (or in, for a room).
 std::vector<std::vector<Vec3>> Box(const Vec3& lo, const Vec3& hi, bool outward) {
-  std::vector<std::vector<Vec3>> faces;
-  for (int k = 0; k < 3; ++k) {
-    for (int s = -1; s <= 1; s += 2) {
-      Vec3 o(0.0);
-      o[k] = s < 0 ? lo[k] : hi[k];
-      const int a = (k + 1) % 3, b = (k + 2) % 3;
-      // Counter-clockwise seen from +axis k: (a, b) order; from -axis k: (b, a).
-      const Frame f = AxisFrame(o, k, s * (outward ? 1 : -1));
-      const double alo = lo[a], ahi = hi[a], blo = lo[b], bhi = hi[b];
-      std::vector<Vec3> v;
-      if (f.e1[a] != 0.0) {
-        v = {f.P(alo, blo), f.P(ahi, blo), f.P(ahi, bhi), f.P(alo, bhi)};
-      } else {
-        v = {f.P(blo, alo), f.P(bhi, alo), f.P(bhi, ahi), f.P(blo, ahi)};
-      }
-      faces.push_back(v);
-    }
-  }
-  return faces;
+  return test_support::BoxQuads(lo, hi, !outward);
 }
 
 // Parallelepiped o + a e1 + b e2 + c e3 (a, b, c in [0, 1]), faces facing out.
@@ -205,7 +192,7 @@ void MakeParallelRectangles(Rng& r, FuzzCase& c, bool touching) {
   c.x = GridPoint(r, -16, 16);
   c.n = kAxes[k] * double(s) * (r.Chance(1, 2) ? 1.0 : 2.0);
   const int a = (k + 1) % 3, b = (k + 2) % 3;
-  const double de = touching ? std::ldexp(1.0, r.Int(0, 2)) : G3(r, 8, 32);
+  const double de = touching ? std::ldexp(1.0, r.Int(0, 2)) : Eighths(r, 8, 32);
   // A rectangle in the plane at signed distance d along n from x, bounds relative to x along the
   // axes a and b; counter-clockwise seen from +axis k (e_a x e_b = e_k), flipped to face x.
   const auto rect = [&](double d, double a0, double a1, double b0, double b1, bool face_x) {
@@ -221,40 +208,40 @@ void MakeParallelRectangles(Rng& r, FuzzCase& c, bool touching) {
     if (face_x == (s > 0)) std::reverse(q.begin(), q.end());
     return q;
   };
-  const double ea0 = G4(r, -40, 8), eb0 = G4(r, -40, 8);
-  const double ea1 = ea0 + G4(r, 4, 48), eb1 = eb0 + G4(r, 4, 48);
+  const double ea0 = Sixteenths(r, -40, 8), eb0 = Sixteenths(r, -40, 8);
+  const double ea1 = ea0 + Sixteenths(r, 4, 48), eb1 = eb0 + Sixteenths(r, 4, 48);
   FuzzFace e{rect(de, ea0, ea1, eb0, eb1, true), Vec3(r.Int(1, 4), r.Int(1, 4), r.Int(1, 4)),
              false};
   c.faces.push_back(e);
   c.emitter = 0;
   const int m = r.Int(1, 5);
   for (int i = 0; i < m; ++i) {
-    const double d = touching ? de * std::ldexp(1.0, -r.Int(1, 2)) : G3(r, 1, int(de * 8) - 1);
+    const double d = touching ? de * std::ldexp(1.0, -r.Int(1, 2)) : Eighths(r, 1, int(de * 8) - 1);
     double a0, a1, b0, b1;
     if (touching && r.Chance(1, 2)) {
       // Shadow edges on the emitter's edges: the occluder's bounds are the emitter's scaled by
       // d / de (exact: both powers of two).
       const double q = d / de;
-      a0 = ea0 * q + (r.Chance(1, 2) ? 0.0 : G4(r, -8, 8) * q);
+      a0 = ea0 * q + (r.Chance(1, 2) ? 0.0 : Sixteenths(r, -8, 8) * q);
       a1 = ea1 * q;
       b0 = eb0 * q;
       b1 = (r.Chance(1, 2) ? eb1 : eb0 + (eb1 - eb0) * 0.5) * q;
       if (a0 >= a1) a0 = ea0 * q;
     } else {
-      a0 = G4(r, -48, 16), b0 = G4(r, -48, 16);
-      a1 = a0 + G4(r, 2, 32), b1 = b0 + G4(r, 2, 32);
+      a0 = Sixteenths(r, -48, 16), b0 = Sixteenths(r, -48, 16);
+      a1 = a0 + Sixteenths(r, 2, 32), b1 = b0 + Sixteenths(r, 2, 32);
     }
     c.faces.push_back(FuzzFace{rect(d, a0, a1, b0, b1, r.Chance(1, 2)), Vec3(0.0), false});
     if (r.Chance(1, 3)) {  // a coplanar neighbour sharing an edge
-      const double w = G4(r, 2, 16);
+      const double w = Sixteenths(r, 2, 16);
       c.faces.push_back(FuzzFace{rect(d, a1, a1 + w, b0, b1, r.Chance(1, 2)), Vec3(0.0), false});
     }
   }
   if (r.Chance(1, 3)) {  // beyond the emitter or below the horizon: cannot occlude it
-    const double d = r.Chance(1, 2) ? de + G3(r, 1, 8) : -G3(r, 1, 8);
-    c.faces.push_back(
-        FuzzFace{rect(d, G4(r, -32, 0), G4(r, 1, 32), G4(r, -32, 0), G4(r, 1, 32), r.Chance(1, 2)),
-                 Vec3(0.0), false});
+    const double d = r.Chance(1, 2) ? de + Eighths(r, 1, 8) : -Eighths(r, 1, 8);
+    c.faces.push_back(FuzzFace{rect(d, Sixteenths(r, -32, 0), Sixteenths(r, 1, 32),
+                                    Sixteenths(r, -32, 0), Sixteenths(r, 1, 32), r.Chance(1, 2)),
+                               Vec3(0.0), false});
   }
   c.parallel_rectangles = true;
 }
@@ -273,19 +260,20 @@ void MakeCoplanar(Rng& r, FuzzCase& c) {
   for (int i = 0; i < m; ++i) {
     std::vector<Vec3> poly;
     if (v == 0) {
-      poly = r.Chance(1, 2) ? RandomHull(r, f, G4(r, -16, 16), G4(r, -16, 16), 24) : [&] {
-        const UvRect q = RandomUvRect(r, -32, 32);
-        return Rect(f, q.u0, q.u1, q.v0, q.v1);
-      }();
+      poly = r.Chance(1, 2) ? RandomHull(r, f, Sixteenths(r, -16, 16), Sixteenths(r, -16, 16), 24)
+                            : [&] {
+                                const UvRect q = RandomUvRect(r, -32, 32);
+                                return Rect(f, q.u0, q.u1, q.v0, q.v1);
+                              }();
     } else if (v == 1) {
       // A strip of rectangles sharing edges (sometimes only part of an edge).
       UvRect q = prev;
       if (i > 0) {
         q.u0 = prev.u1;
-        q.u1 = q.u0 + G4(r, 2, 24);
+        q.u1 = q.u0 + Sixteenths(r, 2, 24);
         if (r.Chance(1, 2)) {
-          q.v0 = prev.v0 + G4(r, -8, 8);
-          q.v1 = q.v0 + G4(r, 2, 24);
+          q.v0 = prev.v0 + Sixteenths(r, -8, 8);
+          q.v1 = q.v0 + Sixteenths(r, 2, 24);
         }
       }
       poly = Rect(f, q.u0, q.u1, q.v0, q.v1);
@@ -318,12 +306,13 @@ void MakeTouching(Rng& r, FuzzCase& c) {
   switch (v) {
     case 0: {  // two rows of rectangles with different splits: T-junctions
       c.variant = "t_junctions";
-      const double v0 = G4(r, -24, 0), v1 = v0 + G4(r, 4, 16), v2 = v1 + G4(r, 4, 16);
+      const double v0 = Sixteenths(r, -24, 0), v1 = v0 + Sixteenths(r, 4, 16),
+                   v2 = v1 + Sixteenths(r, 4, 16);
       for (int row = 0; row < 2; ++row) {
-        double u = G4(r, -24, -8);
+        double u = Sixteenths(r, -24, -8);
         const int cells = r.Int(1, 4);
         for (int i = 0; i < cells; ++i) {
-          const double w = G4(r, 2, 12);
+          const double w = Sixteenths(r, 2, 12);
           c.faces.push_back(
               Face(row == 0 ? Rect(f, u, u + w, v0, v1) : Rect(f, u, u + w, v1, v2), r, false));
           u += w;
@@ -338,7 +327,8 @@ void MakeTouching(Rng& r, FuzzCase& c) {
     }
     case 1: {  // roof: faces sharing an edge at an angle, and one sharing only a vertex
       c.variant = "roof";
-      const Vec3 p = f.P(G4(r, -8, 0), G4(r, -8, 0)), q = f.P(G4(r, 1, 16), G4(r, 1, 16));
+      const Vec3 p = f.P(Sixteenths(r, -8, 0), Sixteenths(r, -8, 0)),
+                 q = f.P(Sixteenths(r, 1, 16), Sixteenths(r, 1, 16));
       const Vec3 w1(r.Int(-2, 2), r.Int(-2, 2), r.Int(-2, 2)),
           w2(r.Int(-2, 2), r.Int(-2, 2), r.Int(-2, 2));
       if (glm::cross(q - p, w1) == Vec3(0.0) || glm::cross(q - p, w2) == Vec3(0.0)) {
@@ -389,11 +379,12 @@ void MakeTouching(Rng& r, FuzzCase& c) {
         // A wall perpendicular to axis a (vertical w.r.t. n) at offset w, spanning [l0, l1]
         // along b and heights [h0, h1] along n: standing on the horizon, crossing it, or hanging
         // below it with its top edge on it.
-        const double w = G3(r, 1, 16) * (r.Chance(1, 2) ? 1 : -1);
+        const double w = Eighths(r, 1, 16) * (r.Chance(1, 2) ? 1 : -1);
         const int kind = r.Int(0, 2);
-        const double h0 = kind == 0 ? 0.0 : (kind == 1 ? -G4(r, 1, 16) : -G4(r, 4, 16));
-        const double h1 = kind == 2 ? 0.0 : G4(r, 1, 24);
-        const double l0 = G4(r, -24, 0), l1 = l0 + G4(r, 2, 32);
+        const double h0 =
+            kind == 0 ? 0.0 : (kind == 1 ? -Sixteenths(r, 1, 16) : -Sixteenths(r, 4, 16));
+        const double h1 = kind == 2 ? 0.0 : Sixteenths(r, 1, 24);
+        const double l0 = Sixteenths(r, -24, 0), l1 = l0 + Sixteenths(r, 2, 32);
         const auto P = [&](double l, double h) {
           Vec3 p;
           p[a] = c.x[a] + w;
@@ -410,7 +401,7 @@ void MakeTouching(Rng& r, FuzzCase& c) {
           c.faces.push_back(Face(Rect(hf, q.u0, q.u1, q.v0, q.v1), r));
         } else {
           Vec3 top = hf.P(q.u0, q.v0);
-          top[k] += s * G4(r, 4, 16);
+          top[k] += s * Sixteenths(r, 4, 16);
           c.faces.push_back(Face({hf.P(q.u0, q.v1), hf.P(q.u1, q.v1), top}, r));
         }
       }
@@ -419,7 +410,7 @@ void MakeTouching(Rng& r, FuzzCase& c) {
     case 4: {  // B's edge and vertices on rays through A's: x + 2 (a - x)
       c.variant = "line_of_sight";
       c.x = GridPoint(r, -8, 8);
-      const std::vector<Vec3> a = RandomHull(r, f, G4(r, -8, 8), G4(r, -8, 8), 16);
+      const std::vector<Vec3> a = RandomHull(r, f, Sixteenths(r, -8, 8), Sixteenths(r, -8, 8), 16);
       c.faces.push_back(Face(a, r));
       const double t = r.Chance(1, 2) ? 2.0 : 0.5;
       const Vec3 b0 = c.x + t * (a[0] - c.x), b1 = c.x + t * (a[1] - c.x);
@@ -472,8 +463,8 @@ void MakeInterpenetrating(Rng& r, FuzzCase& c) {
       const Vec3 w(r.Int(-2, 2), r.Int(-2, 2), r.Int(-2, 2));
       if (glm::dot(w, f1.N()) != 0.0) {
         const Frame f2{f1.P(0, (a.v0 + a.v1) * 0.5), f1.e1, w};
-        const double u0 = G4(r, -32, 8), u1 = u0 + G4(r, 2, 32);
-        c.faces.push_back(Face(Rect(f2, u0, u1, -G4(r, 1, 16), G4(r, 1, 16)), r));
+        const double u0 = Sixteenths(r, -32, 8), u1 = u0 + Sixteenths(r, 2, 32);
+        c.faces.push_back(Face(Rect(f2, u0, u1, -Sixteenths(r, 1, 16), Sixteenths(r, 1, 16)), r));
       }
       c.x = ViewpointNear(r, f1, r.Chance(1, 8));
       c.n = RandomNormal(r, f1.N());
@@ -484,7 +475,7 @@ void MakeInterpenetrating(Rng& r, FuzzCase& c) {
       for (int i = r.Int(2, 3); i > 0; --i) {
         const Vec3 lo = GridPoint(r, -12, 4);
         if (r.Chance(2, 3)) {
-          const Vec3 hi = lo + Vec3(G3(r, 1, 12), G3(r, 1, 12), G3(r, 1, 12));
+          const Vec3 hi = lo + Vec3(Eighths(r, 1, 12), Eighths(r, 1, 12), Eighths(r, 1, 12));
           AddFaces(c, r, Box(lo, hi, true));
         } else {
           const Vec3 e1(r.Int(-2, 2), r.Int(-2, 2), r.Int(-2, 2)),
@@ -503,8 +494,9 @@ void MakeInterpenetrating(Rng& r, FuzzCase& c) {
     default: {  // pinwheel: plank k over plank k + 1 (mod 4); steeper slopes make them cross
       c.variant = "cyclic";
       const double slope = r.Chance(1, 2) ? 0.125 : 0.5;
-      const double z0 = G3(r, 4, 12);
-      const double lo = G4(r, 12, 20), hi = lo + G4(r, 4, 12), len = hi + G4(r, 4, 16);
+      const double z0 = Eighths(r, 4, 12);
+      const double lo = Sixteenths(r, 12, 20), hi = lo + Sixteenths(r, 4, 12),
+                   len = hi + Sixteenths(r, 4, 16);
       // Plank k lies along axis (k even: x, k odd: y); its height rises along it.
       for (int k = 0; k < 4; ++k) {
         const double sg = k < 2 ? 1.0 : -1.0;
@@ -522,8 +514,8 @@ void MakeInterpenetrating(Rng& r, FuzzCase& c) {
         }
         c.faces.push_back(Face(p, r));
       }
-      c.x =
-          Vec3(G4(r, -8, 8), G4(r, -8, 8), r.Chance(3, 4) ? z0 + G3(r, 8, 32) : z0 - G3(r, 8, 32));
+      c.x = Vec3(Sixteenths(r, -8, 8), Sixteenths(r, -8, 8),
+                 r.Chance(3, 4) ? z0 + Eighths(r, 8, 32) : z0 - Eighths(r, 8, 32));
       c.n = RandomNormal(r, Vec3(0, 0, c.x.z > z0 ? -1 : 1));
       return;
     }
@@ -565,7 +557,7 @@ void SubdividedWall(FuzzCase& c, Rng& r, const std::vector<Vec3>& q) {
 
 void MakeScene(Rng& r, FuzzCase& c) {
   c.variant = "room";
-  const Vec3 room(G3(r, 16, 48), G3(r, 16, 48), G3(r, 16, 40));
+  const Vec3 room(Eighths(r, 16, 48), Eighths(r, 16, 48), Eighths(r, 16, 40));
   for (const auto& w : Box(Vec3(0.0), room, false)) SubdividedWall(c, r, w);
   // A light: one ceiling cell emits.
   for (FuzzFace& f : c.faces) {
@@ -577,8 +569,9 @@ void MakeScene(Rng& r, FuzzCase& c) {
     }
   }
   const auto inside = [&](int margin) {
-    return Vec3(G3(r, margin, int(room.x * 8) - margin), G3(r, margin, int(room.y * 8) - margin),
-                G3(r, margin, int(room.z * 8) - margin));
+    return Vec3(Eighths(r, margin, int(room.x * 8) - margin),
+                Eighths(r, margin, int(room.y * 8) - margin),
+                Eighths(r, margin, int(room.z * 8) - margin));
   };
   std::vector<std::pair<Vec3, Vec3>> tops;  // top faces of furniture, for viewpoints on them
   for (int i = r.Int(0, 4); i > 0; --i) {
@@ -586,14 +579,15 @@ void MakeScene(Rng& r, FuzzCase& c) {
       case 0: {  // a box standing on the floor, or anywhere (through a wall sometimes)
         Vec3 lo = inside(1);
         if (r.Chance(1, 2)) lo.z = 0.0;
-        const Vec3 hi = lo + Vec3(G3(r, 2, 16), G3(r, 2, 16), G3(r, 2, 16));
+        const Vec3 hi = lo + Vec3(Eighths(r, 2, 16), Eighths(r, 2, 16), Eighths(r, 2, 16));
         AddFaces(c, r, Box(lo, hi, true));
         tops.emplace_back(lo, hi);
         break;
       }
       case 1: {  // a table: a slab on four legs touching it
         const Vec3 lo = inside(2);
-        const double w = G3(r, 4, 12), d = G3(r, 4, 12), h = std::min(G3(r, 4, 12), room.z - 0.25);
+        const double w = Eighths(r, 4, 12), d = Eighths(r, 4, 12),
+                     h = std::min(Eighths(r, 4, 12), room.z - 0.25);
         const double t = 0.125, l = 0.125;
         AddFaces(c, r, Box(Vec3(lo.x, lo.y, h - t), Vec3(lo.x + w, lo.y + d, h), true));
         for (int k = 0; k < 4; ++k) {
@@ -611,7 +605,7 @@ void MakeScene(Rng& r, FuzzCase& c) {
       }
       case 3: {  // a rug: coplanar with the floor, facing up
         const Vec3 lo = inside(1);
-        const double w = G3(r, 2, 16), d = G3(r, 2, 16);
+        const double w = Eighths(r, 2, 16), d = Eighths(r, 2, 16);
         c.faces.push_back(FuzzFace{{Vec3(lo.x, lo.y, 0), Vec3(lo.x + w, lo.y, 0),
                                     Vec3(lo.x + w, lo.y + d, 0), Vec3(lo.x, lo.y + d, 0)},
                                    RandomRadiosity(r),

@@ -1,11 +1,12 @@
-# nusselt::scene — the one scene model (faces, materials, camera), its readers (OBJ + MTL; Mitsuba
-# XML and built-in scenes to come), the face rules every reader applies, and ExactScene: the exact
+# nusselt::scene — the one scene model (faces, materials, camera), its readers (OBJ + MTL, the built-in living room; Mitsuba
+# XML to come), the face rules every reader applies, and ExactScene: the exact
 # brute-force irradiance over a scene's faces.
 # Debian's libtinyobjloader-dev exports tinyobjloader::tinyobjloader (float) and
 # tinyobjloader::tinyobjloader_double (TINYOBJLOADER_USE_DOUBLE); we read in double.
 find_package(tinyobjloader CONFIG REQUIRED)
 
 add_library(nusselt_scene
+  src/builtin.cc
   src/exact_scene.cc
   src/load.cc
   src/obj_loader.cc
@@ -28,6 +29,7 @@ if(NUSSELT_BUILD_TESTS)
   # Reader, LoadScene and ExactScene tests. The reader tests on the shared scenes need
   # NUSSELT_SCENES_DIR (cmake/NusseltScenes.cmake); without it they skip, saying why.
   add_executable(nusselt_scene_test
+    test/builtin_test.cc
     test/irradiance_test.cc
     test/load_test.cc
     test/obj_loader_test.cc)

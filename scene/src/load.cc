@@ -20,12 +20,6 @@ namespace fs = std::filesystem;
 constexpr std::string_view kBuiltinPrefix = "builtin:";
 constexpr const char* kKnownFormats = "expected .obj, .xml or builtin:NAME";
 
-// The built-in scene NAME (builtin.h, to come): none exists yet.
-Scene ReadBuiltin(const std::string& name, const LoadOptions&) {
-  throw Error(ErrorCode::kBadOption,
-              "unknown built-in scene '" + name + "' (there are no built-in scenes yet)");
-}
-
 // A Mitsuba scene XML (mitsuba.h, to come).
 Scene ReadMitsuba(const std::string& path, const LoadOptions&) {
   throw Error(ErrorCode::kBadFile, path + ": Mitsuba XML is not supported yet");
@@ -115,7 +109,7 @@ void ApplyMaterialOptions(Scene& scene, const LoadOptions& options) {
 Scene LoadScene(const std::string& source, const LoadOptions& options) {
   internal::CheckLoadOptions(options);
   Scene scene = source.rfind(kBuiltinPrefix, 0) == 0
-                    ? ReadBuiltin(source.substr(kBuiltinPrefix.size()), options)
+                    ? internal::ReadBuiltin(source.substr(kBuiltinPrefix.size()), options)
                     : ReadFile(source, options);
   scene.source = source;
   ApplyMaterialOptions(scene, options);

@@ -16,4 +16,8 @@ void CheckLoadOptions(const LoadOptions& options);
 // obj_loader.cc: the OBJ + MTL reader of obj.h.
 Scene ReadObj(const std::string& path, const LoadOptions& options);
 
+// builtin.cc: the built-in scene NAME of builtin.h (kBadOption for an unknown name, listing the
+// known ones).
+Scene ReadBuiltin(const std::string& name, const LoadOptions& options);
+
 }  // namespace nusselt::scene::internal

@@ -76,15 +76,15 @@ TEST(LoadScene, RefusesWhatIsNotASceneFileNamingThePath) {
   ExpectError(bad, ErrorCode::kBadFile, {bad + ":3:", "refers to no vertex"});
 }
 
-// Mitsuba XML and built-in scenes have their dispatch points; until their readers exist they
-// are refused with a message saying so.
-TEST(LoadScene, MitsubaAndBuiltinAreNotThereYet) {
+// Mitsuba XML has its dispatch point; until its reader exists it is refused with a message
+// saying so. Built-in names go to builtin.h (builtin_test.cc).
+TEST(LoadScene, MitsubaIsNotThereYet) {
   TempDir d;
   const std::string xml = d.Write("scene.xml", "<scene version=\"3.0.0\"/>\n");
   ExpectError(xml, ErrorCode::kBadFile, {xml, "Mitsuba XML is not supported yet"});
   ExpectError(d.Path("SCENE.XML"), ErrorCode::kBadFile, {"Mitsuba XML"});
-  ExpectError("builtin:living-room", ErrorCode::kBadOption,
-              {"unknown built-in scene 'living-room'"});
+  ExpectError("builtin:living-room-2", ErrorCode::kBadOption,
+              {"unknown built-in scene 'living-room-2'", "living-room"});
   ExpectError("builtin:", ErrorCode::kBadOption, {"unknown built-in scene ''"});
 }
 

@@ -8,10 +8,12 @@
 // Every decision is an exact predicate on input points (convex_polygon.h), so the result does
 // not depend on rounding: touching, shared and collinear edges are classified exactly.
 //
-// "Fully covered" is decided topologically: no empty cell is left above the horizon. Cells of
-// zero area bounded by two different circles that coincide geometrically (coplanar patches with
-// different edge endpoints) count as empty, so FullyCovered() may stay false in such scenes even
-// when the covered area is complete; it is never true while positive area is uncovered.
+// "Fully covered" is decided topologically: no empty cell is left above the horizon. A fragment
+// edge that lies in the plane of a circle already bounding its cell (two patch edges on one line
+// with different endpoints: T-junctions, the split patches of an octree) is recognised exactly
+// (its endpoints lie on that circle: two Orient signs) and adds no node, so no cell of zero area
+// is ever made: every empty cell has positive area, and FullyCovered() is true exactly when the
+// covered region is the whole hemisphere above the horizon.
 #pragma once
 
 #include <cstddef>
@@ -40,8 +42,25 @@ class CoverageBsp {
   std::size_t Insert(const ConvexPolygon& p, int id, std::vector<VisibleFragment>* visible,
                      bool occlude = true);
 
-  // True when no empty cell is left above the horizon (see the header comment).
+  // True when no empty cell is left above the horizon: exactly when the covered region is the
+  // whole open hemisphere (see the header comment).
   bool FullyCovered() const { return empty_leaves_ == 0; }
+
+  // True when every point of p above the horizon is covered, i.e. inserting p now would yield no
+  // visible fragment (parts of p on or below the horizon count as covered: nothing is visible
+  // there). Exact, and it changes nothing; cheaper than Insert with occlude = false because it
+  // splits p only towards cells that are not covered and stops at the first empty cell it
+  // reaches. A shared boundary is not a gap: p equal to a covered fragment is covered.
+  // Precondition: p is a ConvexPolygon as convex_polygon.h describes (positive area).
+  bool Covers(const ConvexPolygon& p) const;
+
+  // True when the whole axis-aligned box [lo, hi] (lo <= hi componentwise, finite) is hidden:
+  // Covers() holds for the projection of every face of the box that x lies strictly outside of
+  // (those faces' projections are the box's silhouette, the box being convex), or of every face
+  // when x is inside or on the box. Edge-on faces (x in their plane) have no area and are skipped.
+  // This is the test that lets a front-to-back traversal skip an octree voxel without projecting
+  // its patches.
+  bool CoversBox(const Vec3& lo, const Vec3& hi) const;
   std::size_t empty_cells() const { return empty_leaves_; }
   std::size_t node_count() const { return nodes_.size(); }
 

@@ -4,13 +4,24 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 
-# No sources yet: the name is kept (installed and exported) for the renderer; for now it is the
-# scene layer below it.
-add_library(nusselt_localpass INTERFACE)
+# The renderer: primary rays (raycast.h, camera.h), image files (image.h), the local passes and
+# the frame pipeline (render.h).
+add_library(nusselt_localpass
+  src/camera.cc
+  src/image.cc
+  src/raycast.cc)
 add_library(nusselt::localpass ALIAS nusselt_localpass)
-set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass)
-target_link_libraries(nusselt_localpass INTERFACE nusselt::scene)
-install(TARGETS nusselt_localpass EXPORT nusselt-targets)
+set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass OUTPUT_NAME nusselt_localpass
+                                                   POSITION_INDEPENDENT_CODE ON)
+target_include_directories(nusselt_localpass PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(nusselt_localpass PUBLIC nusselt::scene PRIVATE PNG::PNG)
+target_compile_features(nusselt_localpass PUBLIC cxx_std_20)
+nusselt_target_options(nusselt_localpass)
+install(TARGETS nusselt_localpass EXPORT nusselt-targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(nusselt
   app/main.cc
@@ -62,11 +73,14 @@ if(NUSSELT_BUILD_TESTS)
 
   # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
   add_executable(nusselt_localpass_test
-    test/irradiance_cli_test.cc)
+    test/camera_test.cc
+    test/image_test.cc
+    test/irradiance_cli_test.cc
+    test/raycast_test.cc)
   # test_files.h (temporary folders) is shared with scene/test.
   target_include_directories(nusselt_localpass_test PRIVATE ${PROJECT_SOURCE_DIR}/scene/test)
   target_link_libraries(nusselt_localpass_test PRIVATE nusselt_localpass nlohmann_json::nlohmann_json
-                                                      GTest::gtest_main)
+                                                      PNG::PNG GTest::gtest_main)
   target_compile_definitions(nusselt_localpass_test PRIVATE
     NUSSELT_CLI="$<TARGET_FILE:nusselt>"
     NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")

@@ -9,7 +9,8 @@ find_package(PNG REQUIRED)
 add_library(nusselt_localpass
   src/camera.cc
   src/image.cc
-  src/raycast.cc)
+  src/raycast.cc
+  src/render.cc)
 add_library(nusselt::localpass ALIAS nusselt_localpass)
 set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass OUTPUT_NAME nusselt_localpass
                                                    POSITION_INDEPENDENT_CODE ON)
@@ -76,7 +77,8 @@ if(NUSSELT_BUILD_TESTS)
     test/camera_test.cc
     test/image_test.cc
     test/irradiance_cli_test.cc
-    test/raycast_test.cc)
+    test/raycast_test.cc
+    test/render_test.cc)
   # test_files.h (temporary folders) is shared with scene/test.
   target_include_directories(nusselt_localpass_test PRIVATE ${PROJECT_SOURCE_DIR}/scene/test)
   target_link_libraries(nusselt_localpass_test PRIVATE nusselt_localpass nlohmann_json::nlohmann_json

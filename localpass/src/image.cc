@@ -49,7 +49,7 @@ struct Raster {
   }
 };
 
-void WritePngRaster(const Raster& r, const std::string& path) {
+std::string EncodePngRaster(const Raster& r) {
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(r.width);
@@ -61,17 +61,17 @@ void WritePngRaster(const Raster& r, const std::string& path) {
       0) {
     const std::string message = png.message;
     png_image_free(&png);
-    BadFile(path, "cannot encode PNG: " + message);
+    throw Error(ErrorCode::kPrecondition, "cannot encode PNG: " + message);
   }
   std::string buffer(size, '\0');
   if (png_image_write_to_memory(&png, buffer.data(), &size, 0, r.bytes.data(), r.width * 3,
                                 nullptr) == 0) {
     const std::string message = png.message;
     png_image_free(&png);
-    BadFile(path, "cannot encode PNG: " + message);
+    throw Error(ErrorCode::kPrecondition, "cannot encode PNG: " + message);
   }
   buffer.resize(size);
-  WriteFileAtomically(path, buffer);
+  return buffer;
 }
 
 // The heat map's ramp: piecewise linear through these colours at equal spacing.
@@ -130,21 +130,42 @@ RgbImage::RgbImage(int width, int height) : width_(width), height_(height) {
   pixels_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), Vec3(0.0));
 }
 
-void WriteFileAtomically(const std::string& path, std::string_view bytes) {
-  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (f == nullptr) BadFile(path, std::string("cannot write: ") + std::strerror(errno));
-  const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int err = errno;
-  if (std::fclose(f) != 0 || !wrote) {
-    std::remove(temp.c_str());
-    BadFile(path, std::string("cannot write: ") + std::strerror(wrote ? errno : err));
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  const std::string suffix = ".tmp-" + std::to_string(::getpid());
+  std::vector<std::string> written;
+  const auto clean = [&] {
+    for (const std::string& t : written) std::remove(t.c_str());
+  };
+  for (const auto& [path, bytes] : files) {
+    const std::string temp = path + suffix;
+    std::FILE* f = std::fopen(temp.c_str(), "wb");
+    if (f == nullptr) {
+      const int e = errno;
+      clean();
+      BadFile(path, std::string("cannot write: ") + std::strerror(e));
+    }
+    written.push_back(temp);
+    const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
     const int e = errno;
-    std::remove(temp.c_str());
-    BadFile(path, std::string("cannot rename the finished file into place: ") + std::strerror(e));
+    if (std::fclose(f) != 0 || !wrote) {
+      const int e2 = wrote ? errno : e;
+      clean();
+      BadFile(path, std::string("cannot write: ") + std::strerror(e2));
+    }
   }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (std::rename(written[i].c_str(), files[i].first.c_str()) != 0) {
+      const int e = errno;
+      for (std::size_t j = i; j < written.size(); ++j) std::remove(written[j].c_str());
+      BadFile(files[i].first, std::string("cannot rename the finished file into place: ") +
+                                  std::strerror(e) +
+                                  (i > 0 ? " (the files before it in the set were written)" : ""));
+    }
+  }
+}
+
+void WriteFileAtomically(const std::string& path, std::string_view bytes) {
+  WriteFilesAtomically({{path, std::string(bytes)}});
 }
 
 std::string EncodePfm(const RgbImage& image) {
@@ -226,7 +247,7 @@ int SrgbByte(double v) {
   return static_cast<int>(std::lround(s * 255.0));
 }
 
-void WriteTonemappedPng(const RgbImage& radiosity, double exposure, const std::string& path) {
+std::string EncodeTonemappedPng(const RgbImage& radiosity, double exposure) {
   Raster r(radiosity.width(), radiosity.height());
   const double scale = std::exp2(exposure) / std::acos(-1.0);  // L = B / pi, times 2^exposure
   for (int row = 0; row < radiosity.height(); ++row) {
@@ -238,11 +259,10 @@ void WriteTonemappedPng(const RgbImage& radiosity, double exposure, const std::s
                  static_cast<std::uint8_t>(SrgbByte(b.z * scale))});
     }
   }
-  WritePngRaster(r, path);
+  return EncodePngRaster(r);
 }
 
-void WriteHeatMapPng(const std::vector<double>& values, int width, int height,
-                     const std::string& path) {
+std::string EncodeHeatMapPng(const std::vector<double>& values, int width, int height) {
   if (width <= 0 || height <= 0 ||
       values.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     throw Error(ErrorCode::kPrecondition, "WriteHeatMapPng: values do not match width x height");
@@ -276,7 +296,16 @@ void WriteHeatMapPng(const std::vector<double>& values, int width, int height,
   DrawNumber(r, lx, y0 - 2 * s, top, s, ink);
   DrawNumber(r, lx, (y0 + y1) / 2 - 2 * s, top / 2, s, ink);
   DrawNumber(r, lx, y1 - 3 * s, 0, s, ink);
-  WritePngRaster(r, path);
+  return EncodePngRaster(r);
+}
+
+void WriteTonemappedPng(const RgbImage& radiosity, double exposure, const std::string& path) {
+  WriteFileAtomically(path, EncodeTonemappedPng(radiosity, exposure));
+}
+
+void WriteHeatMapPng(const std::vector<double>& values, int width, int height,
+                     const std::string& path) {
+  WriteFileAtomically(path, EncodeHeatMapPng(values, width, height));
 }
 
 }  // namespace nusselt::localpass

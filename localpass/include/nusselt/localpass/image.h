@@ -13,12 +13,14 @@
 //
 // Every file is written to a temporary file beside the target ("PATH.tmp-PID") and renamed over
 // PATH only once complete, so a failed or interrupted write never leaves a partial file under
-// PATH (WriteFileAtomically).
+// PATH (WriteFileAtomically). WriteFilesAtomically does this for a set of files: all are written
+// to temporaries first, and only when every one is complete are they renamed into place.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "nusselt/scene/scene.h"
@@ -51,6 +53,11 @@ class RgbImage {
 // nusselt::Error kBadFile naming PATH and the system's reason (a missing folder, no permission).
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
+// Writes every (path, bytes) of files: all temporaries first, then the renames (file comment).
+// On an error no temporary is left and no file of the set has been renamed into place, except
+// when a rename itself fails after others succeeded (then the message says which).
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+
 // The PFM bytes of image (file comment).
 std::string EncodePfm(const RgbImage& image);
 void WritePfm(const RgbImage& image, const std::string& path);
@@ -61,10 +68,13 @@ RgbImage ReadPfm(const std::string& path);
 // The 8-bit sRGB value (0..255) of a linear value v in [0, 1] (clipped outside).
 int SrgbByte(double v);
 
-// Tone-mapped sRGB PNG of the radiosity image B (file comment).
+// Tone-mapped sRGB PNG of the radiosity image B (file comment): its bytes, or written to path.
+std::string EncodeTonemappedPng(const RgbImage& radiosity, double exposure);
 void WriteTonemappedPng(const RgbImage& radiosity, double exposure, const std::string& path);
 
-// Heat map PNG of values (width * height, row 0 first, each >= 0) with a colour bar.
+// Heat map PNG of values (width * height, row 0 first, each >= 0) with a colour bar. Throws
+// nusselt::Error kPrecondition when the sizes do not match.
+std::string EncodeHeatMapPng(const std::vector<double>& values, int width, int height);
 void WriteHeatMapPng(const std::vector<double>& values, int width, int height,
                      const std::string& path);
 

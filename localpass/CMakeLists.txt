@@ -7,6 +7,7 @@ find_package(PNG REQUIRED)
 # The renderer: primary rays (raycast.h, camera.h), image files (image.h), the local passes and
 # the frame pipeline (render.h).
 add_library(nusselt_localpass
+  src/bounded_gather.cc
   src/camera.cc
   src/image.cc
   src/raycast.cc
@@ -17,7 +18,7 @@ set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass OUTPUT_
 target_include_directories(nusselt_localpass PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nusselt_localpass PUBLIC nusselt::scene PRIVATE PNG::PNG)
+target_link_libraries(nusselt_localpass PUBLIC nusselt::octree nusselt::scene PRIVATE PNG::PNG)
 target_compile_features(nusselt_localpass PUBLIC cxx_std_20)
 nusselt_target_options(nusselt_localpass)
 install(TARGETS nusselt_localpass EXPORT nusselt-targets
@@ -28,7 +29,8 @@ add_executable(nusselt
   app/main.cc
   app/irradiance_command.cc
   app/orient_demo.cc
-  app/png_image.cc)
+  app/png_image.cc
+  app/render_command.cc)
 # The demo compares against the naive double predicate, an internal stage of robust/.
 target_link_libraries(nusselt PRIVATE nusselt_localpass nusselt_robust_internal CLI11::CLI11
                                       nlohmann_json::nlohmann_json PNG::PNG)
@@ -74,15 +76,18 @@ if(NUSSELT_BUILD_TESTS)
 
   # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
   add_executable(nusselt_localpass_test
+    test/bounded_gather_test.cc
     test/camera_test.cc
     test/image_test.cc
     test/irradiance_cli_test.cc
     test/raycast_test.cc
+    test/render_cli_test.cc
     test/render_test.cc)
   # test_files.h (temporary folders) is shared with scene/test.
   target_include_directories(nusselt_localpass_test PRIVATE ${PROJECT_SOURCE_DIR}/scene/test)
-  target_link_libraries(nusselt_localpass_test PRIVATE nusselt_localpass nlohmann_json::nlohmann_json
-                                                      PNG::PNG GTest::gtest_main)
+  target_link_libraries(nusselt_localpass_test PRIVATE nusselt_localpass nusselt_test_support
+                                                      nlohmann_json::nlohmann_json PNG::PNG
+                                                      GTest::gtest_main)
   target_compile_definitions(nusselt_localpass_test PRIVATE
     NUSSELT_CLI="$<TARGET_FILE:nusselt>"
     NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")

@@ -5,6 +5,8 @@
 //                      [--allow-non-planar] [--allow-missing-materials] [--planarity-tolerance T]
 //                      [--two-sided] [--emitter MATERIAL=R,G,B]...
 //                                       exact irradiance at points (irradiance_command.h)
+//   nusselt render (SCENE | --builtin NAME) --out PREFIX [...]   render a frame (render_command.h)
+//   nusselt merge PREFIX.tile*                                   join --tile bands
 //   nusselt --version | --help
 //
 // Exit status: 0 on success; 1 on an error (bad input, unwritable file: the message names it and
@@ -18,6 +20,7 @@
 
 #include "irradiance_command.h"
 #include "orient_demo.h"
+#include "render_command.h"
 
 #ifndef NUSSELT_VERSION
 #define NUSSELT_VERSION "unknown"
@@ -94,11 +97,88 @@ int main(int argc, char** argv) {
           },
           "MATERIAL=R,G,B"));
 
+  nusselt::app::RenderCommandOptions ren;
+  CLI::App* ren_command = app.add_subcommand(
+      "render",
+      "Render a scene: per pixel the visible point x, its irradiance H(x) from the octree (exact "
+      "pass, or error-bounded with --tolerance), B = E + rho H; writes PREFIX.png, .pfm, "
+      ".irradiance.pfm, .patches.png, .json (render_command.h)");
+  ren_command->add_option("scene", ren.scene, "The scene: OBJ, Mitsuba XML or builtin:NAME")
+      ->type_name("SCENE");
+  ren_command->add_option("--builtin", ren.builtin, "A built-in scene instead of SCENE")
+      ->type_name("NAME");
+  ren_command->add_option("--out", ren.out, "Prefix of the output files (its folder must exist)")
+      ->required()
+      ->type_name("PREFIX");
+  ren_command->add_option("--width", ren.width, "Image width (default: the scene camera's, or 160)")
+      ->check(CLI::PositiveNumber);
+  ren_command->add_option("--height", ren.height, "Image height (default: from the aspect ratio)")
+      ->check(CLI::PositiveNumber);
+  ren_command->add_option("--spp", ren.spp, "Stratified samples per pixel (1: pixel centres)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  ren_command
+      ->add_option("--tolerance", ren.tolerance,
+                   "0: exact pass (paper fig. 4); > 0: error-bounded pass (fig. 6)")
+      ->capture_default_str();
+  ren_command->add_option("--bound", ren.bound, "Voxel bound: eq7, eq8 or conservative")
+      ->check(CLI::IsMember({"eq7", "eq8", "conservative"}))
+      ->capture_default_str();
+  ren_command->add_option("--stop", ren.stop, "Stop rule: paper (eq. 10) or guaranteed")
+      ->check(CLI::IsMember({"paper", "guaranteed"}))
+      ->capture_default_str();
+  ren_command->add_option("--solution", ren.solution, "Global pass solution (nusselt radiosity)")
+      ->type_name("SOLUTION.json");
+  ren_command->add_flag("--direct", ren.direct,
+                        "Gather the emission only (B = E on emitters, no global pass)");
+  ren_command->add_flag("--brute-force", ren.brute_force,
+                        "Gather by brute force over all faces (the reference; slow)");
+  ren_command->add_option("--threads", ren.threads, "Threads (0: all hardware threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  ren_command->add_option("--camera", ren.camera, "Override the scene's camera (fov in degrees)")
+      ->type_name("ex,ey,ez,lx,ly,lz,ux,uy,uz,fov");
+  ren_command
+      ->add_option("--tile", ren.tile,
+                   "Render band K of N only, into PREFIX.tileKofN.json (nusselt merge)")
+      ->type_name("K/N");
+  ren_command->add_option("--exposure", ren.exposure, "PNG exposure in stops (L = B / pi * 2^EV)")
+      ->capture_default_str();
+  ren_command->add_flag("--write-points", ren.write_points,
+                        "Also write PREFIX.points.json (x, N, H of every sample)");
+  ren_command->add_option("--max-patch-size", ren.max_patch_size, "Octree: largest patch diagonal");
+  ren_command->add_option("--energy-threshold", ren.energy_threshold, "Octree: eq. 6 threshold");
+  ren_command->add_option("--max-level", ren.max_level, "Octree: deepest level");
+  ren_command->add_flag("--allow-non-planar", ren.allow_non_planar,
+                        "Warn about non-planar faces and split them, instead of failing");
+  ren_command->add_flag("--allow-missing-materials", ren.allow_missing_materials,
+                        "Warn about missing materials (Kd = Ke = 0), instead of failing");
+  ren_command
+      ->add_option("--planarity-tolerance", ren.planarity_tolerance,
+                   "Largest vertex distance from a face's plane, relative to its diameter")
+      ->capture_default_str();
+  ren_command->add_flag("--two-sided", ren.two_sided, "Make every material two-sided");
+  ren_command->add_option("--emitter", ren.emitters, "Make MATERIAL emit R,G,B (repeatable)")
+      ->type_name("MATERIAL=R,G,B")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+
+  nusselt::app::MergeCommandOptions merge;
+  CLI::App* merge_command = app.add_subcommand(
+      "merge", "Join the bands of `nusselt render --tile K/N` into the outputs of one render");
+  merge_command->add_option("tiles", merge.tiles, "The N tile files PREFIX.tileKofN.json")
+      ->required()
+      ->type_name("TILE.json...");
+  merge_command->add_option("--out", merge.out, "Prefix of the outputs (default: the tiles')")
+      ->type_name("PREFIX");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (*demo_command) return nusselt::app::RunOrientDemo(demo);
     if (*irr_command) return nusselt::app::RunIrradiance(irr);
+    if (*ren_command) return nusselt::app::RunRender(ren);
+    if (*merge_command) return nusselt::app::RunMerge(merge);
   } catch (const std::exception& e) {
     // nusselt::Error's message starts with its code name ("bad-file: ...").
     std::fprintf(stderr, "nusselt: error: %s\n", e.what());

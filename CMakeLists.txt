@@ -34,6 +34,7 @@ endif()
 add_subdirectory(robust)
 add_subdirectory(hemisphere)
 add_subdirectory(scene)
+add_subdirectory(octree)
 
 # verify/ and bench/ need CGAL (and MPFR / Benchmark); they are optional so the core never needs them.
 if(NOT NUSSELT_BUILD_VERIFY STREQUAL "OFF" OR NOT NUSSELT_BUILD_BENCH STREQUAL "OFF")

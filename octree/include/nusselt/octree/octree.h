@@ -51,6 +51,7 @@
 // allow (voxel size ... at coordinates up to ...)".
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <functional>
@@ -139,6 +140,11 @@ class Octree {
   // the scene's order). Its radiosities are zero: B is read from patches(). Precondition: v is a
   // leaf with patches (else kPrecondition).
   const scene::ExactScene& LeafScene(int v) const;
+  // The convex pieces of patch i in its leaf's BSP (ids are its index in the leaf), whose union
+  // is the patch.
+  const std::vector<hemisphere::ScenePolygon>& PatchPieces(int i) const {
+    return patch_pieces_.at(static_cast<std::size_t>(i));
+  }
 
   // Calls visit(v) for voxels front to back from x: every voxel before every voxel that can hide
   // part of it from x (octant order: in each voxel the children are taken as c = i XOR s for
@@ -154,6 +160,8 @@ class Octree {
   std::vector<std::shared_ptr<const scene::ExactScene>> leaf_scene_;  // per voxel; null if none
   std::size_t face_count_ = 0;
   double patch_cell_ = 0.0;
+  std::vector<std::vector<hemisphere::ScenePolygon>> patch_pieces_;
+  std::shared_ptr<const scene::Scene> scene_;  // a copy of the scene built from (for Rebuilt)
 
   friend class OctreeBuilder;
 };

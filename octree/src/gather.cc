@@ -1,0 +1,166 @@
+// octree/src/gather.cc — the exact gather over the octree (gather.h).
+#include "nusselt/octree/gather.h"
+
+#include <algorithm>
+
+#include <glm/common.hpp>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "nusselt/hemisphere/coverage.h"
+#include "nusselt/hemisphere/form_factor.h"
+#include "nusselt/hemisphere/projection.h"
+#include "nusselt/robust/error.h"
+#include "silhouette.h"
+
+namespace nusselt::octree {
+namespace {
+
+// Neumaier's compensated sum.
+class CompensatedSum {
+ public:
+  void Add(double v) {
+    const double t = sum_ + v;
+    comp_ += std::fabs(sum_) >= std::fabs(v) ? (sum_ - t) + v : (v - t) + sum_;
+    sum_ = t;
+  }
+  double value() const { return sum_ + comp_; }
+
+ private:
+  double sum_ = 0.0, comp_ = 0.0;
+};
+
+}  // namespace
+
+struct Gatherer::State {
+  State(const Octree& o, const Vec3& x_, const Vec3& n_, int exclude)
+      : octree(o), x(x_), n(n_), exclude_face(exclude), cover(x_, n_) {}
+  const Octree& octree;
+  Vec3 x, n;
+  int exclude_face;
+  mutable hemisphere::CoverageBsp cover;
+  CompensatedSum covered, h[3];
+  std::vector<hemisphere::VisibleFragment> visible;
+};
+
+Gatherer::Gatherer(const Octree& octree, const Vec3& x, const Vec3& n, int exclude_face) {
+  if (!robust::IsFinite(x) || !robust::IsFinite(n)) {
+    throw Error(ErrorCode::kNonFiniteInput, "Gather: non-finite point or normal");
+  }
+  if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) {
+    throw Error(ErrorCode::kDegenerateInput, "Gather: the normal is zero");
+  }
+  s_ = std::make_unique<State>(octree, x, n, exclude_face);
+}
+
+Gatherer::~Gatherer() = default;
+Gatherer::Gatherer(Gatherer&&) noexcept = default;
+
+bool Gatherer::SilhouetteCovered(int v) const {
+  const Voxel& vox = s_->octree.voxels().at(static_cast<std::size_t>(v));
+  std::vector<hemisphere::ConvexPolygon> faces;
+  if (!internal::SilhouetteFaces(vox.lo, vox.hi, s_->x, s_->n, &faces)) return false;
+  std::vector<hemisphere::VisibleFragment> probe;
+  for (const hemisphere::ConvexPolygon& f : faces) {
+    if (s_->cover.Insert(f, -1, &probe, /*occlude=*/false) > 0) return false;
+  }
+  return true;
+}
+
+VoxelContribution Gatherer::ProjectLeaf(int v, std::vector<PatchContribution>* patches) {
+  const Octree& octree = s_->octree;
+  if (v < 0 || static_cast<std::size_t>(v) >= octree.voxels().size() ||
+      !octree.voxels()[static_cast<std::size_t>(v)].leaf()) {
+    throw Error(ErrorCode::kPrecondition,
+                "Gatherer::ProjectLeaf: voxel " + std::to_string(v) + " is not a leaf");
+  }
+  VoxelContribution out;
+  out.voxel = v;
+  const Voxel& vox = octree.voxels()[static_cast<std::size_t>(v)];
+  if (vox.patches.empty()) return out;
+  const scene::ExactScene& leaf = octree.LeafScene(v);
+  const Vec3& x = s_->x;
+  const Vec3& n = s_->n;
+  CompensatedSum ff, h[3];
+  std::map<std::pair<int, int>, CompensatedSum> per_patch;
+  leaf.bsp().FrontToBack(x, [&](const hemisphere::ScenePolygon& piece) {
+    ++out.patches_projected;
+    const int id = vox.patches[static_cast<std::size_t>(piece.id)];
+    const Patch& patch = octree.patches()[static_cast<std::size_t>(id)];
+    if (patch.face == s_->exclude_face) return true;
+    // The side rules of scene::Irradiance (exact_scene.cc): decided on the piece's plane triple;
+    // a piece x lies in the plane of, or with a vertex at x, is edge-on.
+    const robust::Sign side = robust::Orient(piece.plane[0], piece.plane[1], piece.plane[2], x);
+    if (side == robust::Sign::Zero) return true;
+    if (std::find(piece.vertices.begin(), piece.vertices.end(), x) != piece.vertices.end()) {
+      return true;
+    }
+    const hemisphere::Projection pr = hemisphere::ProjectConvex(x, piece.vertices);
+    if (pr.polygon.empty() || pr.front_facing != (side == robust::Sign::Positive)) return true;
+    const hemisphere::ConvexPolygon above = hemisphere::ClipToHemisphere(x, n, pr.polygon);
+    if (above.empty()) return true;
+    s_->visible.clear();
+    s_->cover.Insert(above, id, &s_->visible);
+    const Vec3& b = pr.front_facing ? patch.radiosity.front : patch.radiosity.back;
+    for (const hemisphere::VisibleFragment& f : s_->visible) {
+      const std::vector<Vec3> d =
+          hemisphere::MeasureDirections(x, f.polygon.vertices, f.polygon.edges);
+      const double m = hemisphere::FormFactor(d, n);
+      ff.Add(m);
+      s_->covered.Add(m);
+      for (int c = 0; c < 3; ++c) {
+        h[c].Add(b[c] * m);  // eq. 4
+        s_->h[c].Add(b[c] * m);
+      }
+      if (patches != nullptr) per_patch[{id, pr.front_facing ? 0 : 1}].Add(m);
+    }
+    return !s_->cover.FullyCovered();
+  });
+  out.form_factor = ff.value();
+  out.H = Vec3(h[0].value(), h[1].value(), h[2].value());
+  if (patches != nullptr) {
+    for (const auto& [key, sum] : per_patch) {
+      patches->push_back(PatchContribution{key.first, key.second == 0, sum.value()});
+    }
+  }
+  return out;
+}
+
+bool Gatherer::FullyCovered() const { return s_->cover.FullyCovered(); }
+double Gatherer::covered() const { return s_->covered.value(); }
+Vec3 Gatherer::H() const { return Vec3(s_->h[0].value(), s_->h[1].value(), s_->h[2].value()); }
+
+GatherResult Gather(const Octree& octree, const Vec3& x, const Vec3& n,
+                    const GatherOptions& options) {
+  Gatherer g(octree, x, n, options.exclude_face);
+  GatherResult out;
+  std::vector<PatchContribution> patches;
+  octree.FrontToBack(x, [&](int v) {
+    if (g.FullyCovered()) return Visit::kStop;
+    const Voxel& vox = octree.voxels()[static_cast<std::size_t>(v)];
+    if (vox.leaf() && vox.patches.empty()) return Visit::kSkip;
+    if (options.skip_covered_voxels && g.SilhouetteCovered(v)) {
+      ++out.voxels_skipped;
+      return Visit::kSkip;
+    }
+    if (!vox.leaf()) return Visit::kDescend;
+    const VoxelContribution c = g.ProjectLeaf(v, options.want_patches ? &patches : nullptr);
+    ++out.voxels_projected;
+    out.patches_projected += c.patches_projected;
+    if (options.want_voxels) out.voxels.push_back(c);
+    return g.FullyCovered() ? Visit::kStop : Visit::kDescend;
+  });
+  out.H = g.H();
+  out.covered = g.covered();
+  out.fully_covered = g.FullyCovered();
+  if (options.want_patches) {
+    std::sort(patches.begin(), patches.end(), [](const auto& a, const auto& b) {
+      return a.patch != b.patch ? a.patch < b.patch : a.front > b.front;
+    });
+    out.patches = std::move(patches);
+  }
+  return out;
+}
+
+}  // namespace nusselt::octree

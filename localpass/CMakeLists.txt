@@ -16,7 +16,7 @@ set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass OUTPUT_
 target_include_directories(nusselt_localpass PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nusselt_localpass PUBLIC nusselt::scene PRIVATE PNG::PNG)
+target_link_libraries(nusselt_localpass PUBLIC nusselt::scene nusselt::octree PRIVATE PNG::PNG)
 target_compile_features(nusselt_localpass PUBLIC cxx_std_20)
 nusselt_target_options(nusselt_localpass)
 install(TARGETS nusselt_localpass EXPORT nusselt-targets
@@ -25,7 +25,9 @@ install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(nusselt
   app/main.cc
+  app/info_command.cc
   app/irradiance_command.cc
+  app/radiosity_command.cc
   app/orient_demo.cc
   app/png_image.cc)
 # The demo compares against the naive double predicate, an internal stage of robust/.

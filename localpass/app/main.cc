@@ -5,6 +5,9 @@
 //                      [--allow-non-planar] [--allow-missing-materials] [--planarity-tolerance T]
 //                      [--two-sided] [--emitter MATERIAL=R,G,B]...
 //                                       exact irradiance at points (irradiance_command.h)
+//   nusselt info SCENE [--json] [octree and scene options]     octree statistics (info_command.h)
+//   nusselt radiosity SCENE --out SOLUTION.json [--threads N] [--preview FILE.png] [...]
+//                                       the coarse global pass (info_command.h)
 //   nusselt --version | --help
 //
 // Exit status: 0 on success; 1 on an error (bad input, unwritable file: the message names it and
@@ -16,8 +19,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "info_command.h"
 #include "irradiance_command.h"
 #include "orient_demo.h"
+#include "radiosity_command.h"
 
 #ifndef NUSSELT_VERSION
 #define NUSSELT_VERSION "unknown"
@@ -94,11 +99,41 @@ int main(int argc, char** argv) {
           },
           "MATERIAL=R,G,B"));
 
+  nusselt::app::InfoCommandOptions info;
+  CLI::App* info_command = app.add_subcommand(
+      "info",
+      "Scene, patch and octree statistics (polygons, patches, voxels, leaves, depth, "
+      "emitters)");
+  nusselt::app::AddSceneArgs(info_command, &info.scene);
+  info_command->add_flag("--json", info.json, "Print one JSON object");
+
+  nusselt::app::RadiosityCommandOptions rad;
+  CLI::App* rad_command =
+      app.add_subcommand("radiosity",
+                         "Coarse global pass: RGB radiosity per patch by exact form factors and "
+                         "Gauss-Seidel; writes SOLUTION.json and prints a JSON summary");
+  nusselt::app::AddSceneArgs(rad_command, &rad.scene);
+  rad_command->add_option("--out", rad.out, "The solution file to write")
+      ->required()
+      ->type_name("SOLUTION.json");
+  rad_command->add_option("--threads", rad.threads, "Threads for the form factors (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  rad_command->add_option("--tolerance", rad.tolerance, "Relative residual to stop at")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  rad_command
+      ->add_option("--preview", rad.preview,
+                   "Also write a flat-shaded picture of the patch solution")
+      ->type_name("FILE.png");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (*demo_command) return nusselt::app::RunOrientDemo(demo);
     if (*irr_command) return nusselt::app::RunIrradiance(irr);
+    if (*info_command) return nusselt::app::RunInfo(info);
+    if (*rad_command) return nusselt::app::RunRadiosity(rad);
   } catch (const std::exception& e) {
     // nusselt::Error's message starts with its code name ("bad-file: ...").
     std::fprintf(stderr, "nusselt: error: %s\n", e.what());

@@ -1,14 +1,17 @@
-# nusselt::scene — the one scene model (faces, materials, camera), its readers (OBJ + MTL, the built-in living room; Mitsuba
-# XML to come), the face rules every reader applies, and ExactScene: the exact
-# brute-force irradiance over a scene's faces.
+# nusselt::scene — the one scene model (faces, materials, camera), its readers (OBJ + MTL,
+# Mitsuba XML, the built-in living room), the face rules every reader applies, and ExactScene:
+# the exact brute-force irradiance over a scene's faces.
 # Debian's libtinyobjloader-dev exports tinyobjloader::tinyobjloader (float) and
 # tinyobjloader::tinyobjloader_double (TINYOBJLOADER_USE_DOUBLE); we read in double.
 find_package(tinyobjloader CONFIG REQUIRED)
+# Debian's libpugixml-dev exports pugixml::pugixml (the Mitsuba XML reader).
+find_package(pugixml CONFIG REQUIRED)
 
 add_library(nusselt_scene
   src/builtin.cc
   src/exact_scene.cc
   src/load.cc
+  src/mitsuba.cc
   src/obj_loader.cc
   src/scene.cc
   src/validate.cc)
@@ -18,7 +21,8 @@ set_target_properties(nusselt_scene PROPERTIES EXPORT_NAME scene OUTPUT_NAME nus
 target_include_directories(nusselt_scene PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nusselt_scene PUBLIC nusselt::hemisphere PRIVATE tinyobjloader::tinyobjloader_double)
+target_link_libraries(nusselt_scene PUBLIC nusselt::hemisphere PRIVATE tinyobjloader::tinyobjloader_double
+                                                                 pugixml::pugixml)
 target_compile_features(nusselt_scene PUBLIC cxx_std_20)
 nusselt_target_options(nusselt_scene)
 install(TARGETS nusselt_scene EXPORT nusselt-targets
@@ -32,6 +36,7 @@ if(NUSSELT_BUILD_TESTS)
     test/builtin_test.cc
     test/irradiance_test.cc
     test/load_test.cc
+    test/mitsuba_test.cc
     test/obj_loader_test.cc)
   target_link_libraries(nusselt_scene_test PRIVATE nusselt_scene GTest::gtest_main)
   target_compile_definitions(nusselt_scene_test PRIVATE NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")

@@ -15,7 +15,7 @@
 set -euo pipefail
 
 build_pkgs=(cmake ninja-build g++ pkg-config libgmp-dev libglm-dev libcli11-dev nlohmann-json3-dev
-  libtinyobjloader-dev libpng-dev)
+  libtinyobjloader-dev libpugixml-dev libpng-dev)
 tests_pkgs=(googletest libgtest-dev libcgal-dev libmpfr-dev libbenchmark-dev)
 fuzz_pkgs=(clang libclang-rt-14-dev)
 

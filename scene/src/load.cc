@@ -20,11 +20,6 @@ namespace fs = std::filesystem;
 constexpr std::string_view kBuiltinPrefix = "builtin:";
 constexpr const char* kKnownFormats = "expected .obj, .xml or builtin:NAME";
 
-// A Mitsuba scene XML (mitsuba.h, to come).
-Scene ReadMitsuba(const std::string& path, const LoadOptions&) {
-  throw Error(ErrorCode::kBadFile, path + ": Mitsuba XML is not supported yet");
-}
-
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -40,7 +35,7 @@ Scene ReadFile(const std::string& path, const LoadOptions& options) {
   }
   const std::string ext = Lower(fs::path(path).extension().string());
   if (ext == ".obj") return internal::ReadObj(path, options);
-  if (ext == ".xml") return ReadMitsuba(path, options);
+  if (ext == ".xml") return internal::ReadMitsuba(path, options);
   if (ext.empty()) {
     throw Error(ErrorCode::kBadFile, path +
                                          ": the file name has no extension, so its format is "

@@ -20,4 +20,7 @@ Scene ReadObj(const std::string& path, const LoadOptions& options);
 // known ones).
 Scene ReadBuiltin(const std::string& name, const LoadOptions& options);
 
+// mitsuba.cc: the Mitsuba XML reader of mitsuba.h.
+Scene ReadMitsuba(const std::string& path, const LoadOptions& options);
+
 }  // namespace nusselt::scene::internal

@@ -1,5 +1,5 @@
-// scene/test/load_test.cc — LoadScene: dispatch on the source's form (OBJ, Mitsuba XML and
-// built-in names to come, folders and unknown extensions refused naming the path) and the
+// scene/test/load_test.cc — LoadScene: dispatch on the source's form (OBJ, Mitsuba XML,
+// built-in names, folders and unknown extensions refused naming the path) and the
 // material options every reader shares (two-sided, emitter overrides).
 #include <gtest/gtest.h>
 
@@ -76,13 +76,19 @@ TEST(LoadScene, RefusesWhatIsNotASceneFileNamingThePath) {
   ExpectError(bad, ErrorCode::kBadFile, {bad + ":3:", "refers to no vertex"});
 }
 
-// Mitsuba XML has its dispatch point; until its reader exists it is refused with a message
-// saying so. Built-in names go to builtin.h (builtin_test.cc).
-TEST(LoadScene, MitsubaIsNotThereYet) {
+// .xml goes to the Mitsuba reader (mitsuba_test.cc), in any case of the extension; built-in
+// names to builtin.h (builtin_test.cc).
+TEST(LoadScene, ReadsMitsubaXmlAndBuiltinNames) {
   TempDir d;
-  const std::string xml = d.Write("scene.xml", "<scene version=\"3.0.0\"/>\n");
-  ExpectError(xml, ErrorCode::kBadFile, {xml, "Mitsuba XML is not supported yet"});
-  ExpectError(d.Path("SCENE.XML"), ErrorCode::kBadFile, {"Mitsuba XML"});
+  for (const std::string name : {"scene.xml", "SCENE.XML"}) {
+    const std::string xml =
+        d.Write(name, "<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>\n");
+    const Scene s = LoadScene(xml);
+    EXPECT_EQ(s.source, xml);
+    EXPECT_EQ(s.faces.size(), 6u);
+  }
+  const std::string bad = d.Write("bad.xml", "<scene>\n<shape>\n");
+  ExpectError(bad, ErrorCode::kBadFile, {bad + ":", "malformed XML"});
   ExpectError("builtin:living-room-2", ErrorCode::kBadOption,
               {"unknown built-in scene 'living-room-2'", "living-room"});
   ExpectError("builtin:", ErrorCode::kBadOption, {"unknown built-in scene ''"});

@@ -53,8 +53,6 @@ struct LoadOptions {
 //   an extension or with an unknown one (the message names the path and the formats known);
 // - kBadOption for a planarity tolerance that is not finite and positive, an unknown built-in
 //   name (the message lists the known ones), or a bad emitter override (ApplyMaterialOptions).
-// Until its reader exists (scene/src/load.cc ReadMitsuba), an .xml file is kBadFile
-// "PATH: Mitsuba XML is not supported yet".
 Scene LoadScene(const std::string& source, const LoadOptions& options = {});
 
 // Applies options.two_sided (every material becomes two-sided; faces without a material stay

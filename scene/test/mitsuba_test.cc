@@ -85,7 +85,7 @@ TEST(Mitsuba, RectangleWithTranslateScaleRotateAndAnAreaEmitter) {
   EXPECT_LT(n.y, 0.0);
   EXPECT_NEAR(n.x, 0.0, 1e-12);
   ExpectNear(s.Emission(f), Vec3(kPi, 2 * kPi, 3 * kPi));
-  ExpectNear(s.Reflectance(f), Vec3(0.5));  // no BSDF: Mitsuba's default diffuse 0.5
+  ExpectNear(s.Reflectance(f), Vec3(0.5));        // no BSDF: Mitsuba's default diffuse 0.5
   EXPECT_EQ(s.MaterialOf(f)->name, "emitter_9");  // the emitter element's line
 }
 
@@ -228,6 +228,8 @@ TEST(Mitsuba, ErrorsNameTheFileAndLine) {
       {":3: the shape's transform is singular"});
   bad(Xml("<shape type=\"obj\">\n<string name=\"filename\" value=\"missing.obj\"/></shape>\n"),
       {":4: the OBJ file of this shape", "missing.obj", "cannot open"});
+  bad(Xml("<shape type=\"obj\">\n<string name=\"filename\" value=\".\"/></shape>\n"),
+      {":4: the OBJ file of this shape", "it is a folder"});
   bad(Xml("<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/>\n"),
       {":4: the id 'a' is defined twice"});
   bad(Xml("<shape type=\"cube\"><bsdf type=\"diffuse\">\n"

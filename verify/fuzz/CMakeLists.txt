@@ -3,7 +3,8 @@
 # - with NUSSELT_FUZZ (the `fuzz` preset, clang): every target of the tree is compiled with
 #   -fsanitize=fuzzer-no-link,address,undefined and each harness <name>_fuzzer links the fuzzing
 #   engine. Run one: build/fuzz/verify/fuzz/predicates_fuzzer -max_total_time=60
-#   verify/fuzz/corpus/predicates (clipper_fuzzer with corpus/clipper, obj_fuzzer with corpus/obj).
+#   verify/fuzz/corpus/predicates (clipper_fuzzer with corpus/clipper, obj_fuzzer with corpus/obj, xml_fuzzer with
+#   corpus/xml).
 # - otherwise, when the tests are built (any compiler): each harness links the one-input driver
 #   replay_main.cc as <name>_fuzzer_replay, and ctest replays every saved input through it:
 #   fuzz.<name>.regressions (regressions/<name>/, inputs that found bugs, one file a bug, named
@@ -72,4 +73,7 @@ nusselt_fuzzer(clipper clipper_fuzzer.cc)
 target_link_libraries(${NUSSELT_FUZZER_TARGET} PRIVATE nusselt::hemisphere nusselt_test_support)
 
 nusselt_fuzzer(obj obj_fuzzer.cc)
+target_link_libraries(${NUSSELT_FUZZER_TARGET} PRIVATE nusselt::scene)
+
+nusselt_fuzzer(xml xml_fuzzer.cc)
 target_link_libraries(${NUSSELT_FUZZER_TARGET} PRIVATE nusselt::scene)

@@ -7,8 +7,9 @@
 #   predicates_fuzzer  robust/ predicates against GMP rationals
 #   clipper_fuzzer     hemisphere/ boolean operations, ClipToHemisphere, CoverageBsp
 #   obj_fuzzer         scene/ LoadObj (OBJ + MTL), then ExactScene / Irradiance on small scenes
+#   xml_fuzzer         scene/ LoadMitsuba (Mitsuba XML + one OBJ), then the same on small scenes
 # The build configures the whole tree, so it needs localpass/'s dependencies too (tinyobjloader,
-# CLI11, nlohmann_json, libpng).
+# pugixml, CLI11, nlohmann_json, libpng).
 # Runnable outside OSS-Fuzz too:
 #   CXX=clang++ CXXFLAGS="-fsanitize=address,undefined,fuzzer-no-link -g -O1" \
 #   LIB_FUZZING_ENGINE=-fsanitize=fuzzer OUT=/tmp/fuzz-out verify/fuzz/build.sh

@@ -10,6 +10,7 @@ find_package(pugixml CONFIG REQUIRED)
 add_library(nusselt_scene
   src/builtin.cc
   src/exact_scene.cc
+  src/export.cc
   src/load.cc
   src/mitsuba.cc
   src/obj_loader.cc
@@ -34,6 +35,7 @@ if(NUSSELT_BUILD_TESTS)
   # NUSSELT_SCENES_DIR (cmake/NusseltScenes.cmake); without it they skip, saying why.
   add_executable(nusselt_scene_test
     test/builtin_test.cc
+    test/export_test.cc
     test/irradiance_test.cc
     test/load_test.cc
     test/mitsuba_test.cc

@@ -188,9 +188,8 @@ TEST(LivingRoom, IsClosedEveryRayFromInsideMeetsAFace) {
   EXPECT_FALSE(RayEscapes(s.faces, p, p + (pane - p) * 1000.0));
 }
 
-// The exact pipeline agrees: inside the closed room the visible form factors sum to 1
-// (architecture invariant 4). (fully_covered is not asked for: coincident circles of the wall
-// tiles' T-junctions leave zero-area cells counted as empty, coverage.h.)
+// The exact pipeline agrees: inside the closed room the visible form factors sum to 1 and the
+// hemisphere is topologically covered (architecture invariant 4; coverage.h).
 TEST(LivingRoom, FormFactorsSumToOneInsideTheRoom) {
   const Scene& s = Room();
   const ExactScene exact(s, DirectRadiosity(s));
@@ -202,6 +201,7 @@ TEST(LivingRoom, FormFactorsSumToOneInsideTheRoom) {
                          Query{Vec3(4.0, 0.0, 3.75), Vec3(0, 1, 0)}}) {  // on the floor
     const PointIrradiance h = Irradiance(exact, q.x, q.n);
     EXPECT_NEAR(h.covered, 1.0, 1e-12) << q.x.x << " " << q.x.y << " " << q.x.z;
+    EXPECT_TRUE(h.fully_covered) << q.x.x << " " << q.x.y << " " << q.x.z;
     for (int c = 0; c < 3; ++c) EXPECT_GT(h.H[c], 0.0);  // some emitter is in view
   }
 }

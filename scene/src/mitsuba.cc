@@ -592,6 +592,10 @@ class Reader {
       const fs::path rel = Attr(file, "value");
       const std::string obj =
           (rel.is_absolute() ? rel : fs::path(path_).parent_path() / rel).string();
+      std::error_code folder_ec;
+      if (fs::is_directory(obj, folder_ec)) {
+        Fail(file, "the OBJ file of this shape: " + obj + ": is a folder, not an OBJ file");
+      }
       LoadOptions o = options_;
       o.allow_missing_materials = true;  // the shape's BSDF replaces the OBJ's materials
       o.emitters.clear();

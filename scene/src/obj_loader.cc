@@ -281,8 +281,7 @@ class MtlReader : public tinyobj::MaterialReader {
     fs::path p(name);
     if (p.is_relative()) p = dir_ / p;
     std::ifstream in(p, std::ios::binary);
-    std::error_code folder_ec;
-    if (!in || fs::is_directory(p, folder_ec)) {  // a folder opens, and reads as empty
+    if (!in) {
       tried_[name] = p.string();
       return false;
     }
@@ -368,11 +367,6 @@ class MtlReader : public tinyobj::MaterialReader {
 
 // The whole file, without a UTF-8 byte order mark.
 std::string ReadText(const std::string& path) {
-  // An ifstream opens a folder and reads it as empty: refuse it by name.
-  std::error_code folder_ec;
-  if (fs::is_directory(path, folder_ec)) {
-    throw Error(ErrorCode::kBadFile, path + ": cannot open the file (it is a folder)");
-  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error(ErrorCode::kBadFile, path + ": cannot open the file (" +

@@ -229,7 +229,7 @@ TEST(Mitsuba, ErrorsNameTheFileAndLine) {
   bad(Xml("<shape type=\"obj\">\n<string name=\"filename\" value=\"missing.obj\"/></shape>\n"),
       {":4: the OBJ file of this shape", "missing.obj", "cannot open"});
   bad(Xml("<shape type=\"obj\">\n<string name=\"filename\" value=\".\"/></shape>\n"),
-      {":4: the OBJ file of this shape", "it is a folder"});
+      {":4: the OBJ file of this shape", "is a folder"});
   bad(Xml("<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/>\n"),
       {":4: the id 'a' is defined twice"});
   bad(Xml("<shape type=\"cube\"><bsdf type=\"diffuse\">\n"

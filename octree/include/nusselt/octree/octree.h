@@ -68,10 +68,12 @@ using robust::Vec3;
 using scene::SideRadiosity;
 
 struct OctreeParams {
+  // Defaults chosen for builtin:living-room (1,245 faces): 2,970 patches, 449 voxels, depth 6
+  // (`nusselt info builtin:living-room`), near the paper's 2,985 patches for its room.
   // Largest bounding-box diagonal of a patch, in scene units (metres for the built-in scenes).
-  double max_patch_size = 0.5;
+  double max_patch_size = 1.0;
   // EnergyThreshold of eq. 6, in units of radiosity times length (W m^-1).
-  double energy_threshold = 1.0;
+  double energy_threshold = 20.0;
   // Deepest level (root = 0).
   int max_level = 8;
 };

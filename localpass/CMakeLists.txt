@@ -25,11 +25,13 @@ install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(nusselt
   app/main.cc
+  app/export_command.cc
   app/info_command.cc
   app/irradiance_command.cc
   app/radiosity_command.cc
   app/orient_demo.cc
-  app/png_image.cc)
+  app/png_image.cc
+  app/scene_args.cc)
 # The demo compares against the naive double predicate, an internal stage of robust/.
 target_link_libraries(nusselt PRIVATE nusselt_localpass nusselt_robust_internal CLI11::CLI11
                                       nlohmann_json::nlohmann_json PNG::PNG)
@@ -76,6 +78,7 @@ if(NUSSELT_BUILD_TESTS)
   # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
   add_executable(nusselt_localpass_test
     test/camera_test.cc
+    test/export_cli_test.cc
     test/image_test.cc
     test/irradiance_cli_test.cc
     test/raycast_test.cc)

@@ -17,15 +17,17 @@
 //     99th percentile and a 2.2 gamma.
 //
 // Octree options: --max-patch-size S, --energy-threshold T, --max-level L (octree.h defaults).
-// Scene options: those of `nusselt irradiance` (--two-sided, --emitter, --allow-non-planar,
-// --allow-missing-materials, --planarity-tolerance). SCENE is what scene::LoadScene reads
-// (builtin:NAME included once its reader exists).
+// The scene and its options: the shared scene arguments (scene_args.h: SCENE | --builtin NAME,
+// --two-sided, --emitter, --allow-non-planar, --allow-missing-materials,
+// --planarity-tolerance).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "nusselt/octree/octree.h"
+#include "nusselt/scene/scene.h"
+#include "scene_args.h"
 
 namespace CLI {
 class App;
@@ -34,17 +36,16 @@ class App;
 namespace nusselt::app {
 
 struct SceneArgs {
-  std::string scene;
-  bool allow_non_planar = false;
-  bool allow_missing_materials = false;
-  double planarity_tolerance = 1e-6;
-  bool two_sided = false;
-  std::vector<std::string> emitters;
+  SceneArguments scene;  // the scene and its load options (scene_args.h)
   octree::OctreeParams params;
 };
 
-// Adds SCENE and the scene and octree options to a subcommand.
+// Adds the shared scene arguments and the octree options to a subcommand.
 void AddSceneArgs(CLI::App* command, SceneArgs* args);
+
+// Validates the octree parameters, then loads the scene (LoadSceneFromArguments, which prints
+// its warnings on stderr). Throws nusselt::Error for bad input.
+scene::Scene LoadSceneArgs(const SceneArgs& args);
 
 struct InfoCommandOptions {
   SceneArgs scene;

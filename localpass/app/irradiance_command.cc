@@ -76,69 +76,10 @@ std::vector<Query> ReadPoints(const std::string& path) {
   return out;
 }
 
-scene::Scene Load(const IrradianceCommandOptions& options) {
-  scene::LoadOptions load;
-  load.planarity_tolerance = options.planarity_tolerance;
-  load.allow_non_planar = options.allow_non_planar;
-  load.allow_missing_materials = options.allow_missing_materials;
-  load.two_sided = options.two_sided;
-  for (const std::string& text : options.emitters) {
-    scene::EmitterOverride e;
-    const std::string why = ParseEmitter(text, &e);
-    if (!why.empty()) throw Error(ErrorCode::kBadOption, "--emitter: " + why);
-    load.emitters.push_back(e);
-  }
-  try {
-    return scene::LoadScene(options.scene, load);
-  } catch (const Error& e) {
-    // Name the command-line switch that relaxes the check, where there is one.
-    std::string what = e.what();
-    const std::string prefix = std::string(ErrorCodeName(e.code())) + ": ";
-    if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
-    if (what.find(": not planar:") != std::string::npos) {
-      what += " (--allow-non-planar splits such faces into triangles)";
-    } else if (what.find("material library") != std::string::npos ||
-               what.find("usemtl '") != std::string::npos) {
-      what += " (--allow-missing-materials gives such faces Kd = Ke = 0)";
-    }
-    throw Error(e.code(), what);
-  }
-}
-
 }  // namespace
 
-std::string ParseEmitter(const std::string& text, scene::EmitterOverride* out) {
-  const std::size_t eq = text.rfind('=');
-  if (eq == std::string::npos || eq == 0) {
-    return "'" + text + "' is not MATERIAL=R,G,B";
-  }
-  scene::EmitterOverride e;
-  e.material = text.substr(0, eq);
-  const std::string rgb = text.substr(eq + 1);
-  std::size_t at = 0;
-  for (int k = 0; k < 3; ++k) {
-    const std::size_t end = k < 2 ? rgb.find(',', at) : rgb.size();
-    if (end == std::string::npos) return "'" + text + "': expected three numbers R,G,B";
-    const std::string_view tok(rgb.data() + at, end - at);
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
-    if (tok.empty() || ec != std::errc() || ptr != tok.data() + tok.size()) {
-      return "'" + text + "': '" + std::string(tok) + "' is not a number";
-    }
-    if (!std::isfinite(v) || v < 0.0) {
-      return "'" + text + "': the emission must be finite and non-negative";
-    }
-    e.emission[k] = v;
-    at = end + 1;
-  }
-  *out = std::move(e);
-  return {};
-}
-
 int RunIrradiance(const IrradianceCommandOptions& options) {
-  const scene::Scene scene = Load(options);
-  for (const std::string& w : scene.warnings)
-    std::fprintf(stderr, "nusselt: warning: %s\n", w.c_str());
+  const scene::Scene scene = LoadSceneFromArguments(options.scene_args);
   const std::vector<Query> points = ReadPoints(options.points);
 
   // --direct: B = E on the front, 0 on the back. The global pass does not exist yet, so this is

@@ -1,14 +1,18 @@
 // localpass/app/main.cc — the `nusselt` command line.
 //
 //   nusselt demo [--out DIR] [--json]   naive vs exact orientation on a near-degenerate grid
-//   nusselt irradiance SCENE --points POINTS.json [--direct] [--fragments] [--cull-backfaces]
-//                      [--allow-non-planar] [--allow-missing-materials] [--planarity-tolerance T]
-//                      [--two-sided] [--emitter MATERIAL=R,G,B]...
+//   nusselt irradiance (SCENE | --builtin NAME) --points POINTS.json [--direct] [--fragments]
+//                      [--cull-backfaces] [scene options]
 //                                       exact irradiance at points (irradiance_command.h)
-//   nusselt info SCENE [--json] [octree and scene options]     octree statistics (info_command.h)
-//   nusselt radiosity SCENE --out SOLUTION.json [--threads N] [--preview FILE.png] [...]
+//   nusselt info (SCENE | --builtin NAME) [--json] [octree and scene options]
+//                                       octree statistics (info_command.h)
+//   nusselt radiosity (SCENE | --builtin NAME) --out SOLUTION.json [--threads N] [...]
 //                                       the coarse global pass (info_command.h)
+//   nusselt export (SCENE | --builtin NAME) --out DIR [--force] [--name NAME] [scene options]
+//                                       the scene as OBJ + MTL and Mitsuba XML (export_command.h)
 //   nusselt --version | --help
+// Scene options (scene_args.h): --two-sided, --emitter MATERIAL=R,G,B, --allow-non-planar,
+// --allow-missing-materials, --planarity-tolerance T.
 //
 // Exit status: 0 on success; 1 on an error (bad input, unwritable file: the message names it and
 // its nusselt::ErrorCode) or a failed self-check; CLI11's non-zero codes for unknown or malformed
@@ -19,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "export_command.h"
 #include "info_command.h"
 #include "irradiance_command.h"
 #include "orient_demo.h"
@@ -50,12 +55,7 @@ int main(int argc, char** argv) {
       "Exact irradiance H (paper eq. 4) at points, by brute force over all faces of a scene; "
       "prints one JSON object {\"points\":[{\"H\":[r,g,b],\"covered\":c,"
       "\"patches_projected\":k,...},...]}");
-  irr_command
-      ->add_option("scene", irr.scene,
-                   "The scene: a Wavefront OBJ file (materials from its MTL files); Mitsuba .xml "
-                   "files and builtin:NAME scenes are recognised but not readable yet")
-      ->required()
-      ->type_name("SCENE");
+  nusselt::app::AddSceneArguments(irr_command, &irr.scene_args);
   irr_command
       ->add_option("--points", irr.points,
                    "JSON array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...] "
@@ -72,32 +72,9 @@ int main(int argc, char** argv) {
   irr_command->add_flag("--cull-backfaces", irr.cull_backfaces,
                         "Drop faces seen from behind instead of letting them occlude (valid for "
                         "closed solids only)");
-  irr_command->add_flag("--allow-non-planar", irr.allow_non_planar,
-                        "Warn about faces beyond the planarity tolerance and split them into "
-                        "triangles, instead of failing");
-  irr_command->add_flag("--allow-missing-materials", irr.allow_missing_materials,
-                        "Warn about missing MTL files and undefined materials (Kd = Ke = 0), "
-                        "instead of failing");
-  irr_command
-      ->add_option("--planarity-tolerance", irr.planarity_tolerance,
-                   "Largest vertex distance from a face's plane, relative to its diameter")
-      ->capture_default_str();
-  irr_command->add_flag("--two-sided", irr.two_sided,
-                        "Make every material two-sided: back sides reflect like the front (and "
-                        "emit nothing) instead of being black");
-  irr_command
-      ->add_option("--emitter", irr.emitters,
-                   "Make material MATERIAL emit R,G,B from its faces' front sides, replacing its "
-                   "Ke (repeatable; applied in order)")
-      ->type_name("MATERIAL=R,G,B")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            nusselt::scene::EmitterOverride e;
-            return nusselt::app::ParseEmitter(text, &e);
-          },
-          "MATERIAL=R,G,B"));
+
+  nusselt::app::ExportCommandOptions exp;
+  CLI::App* export_command = nusselt::app::AddExportCommand(&app, &exp);
 
   nusselt::app::InfoCommandOptions info;
   CLI::App* info_command = app.add_subcommand(
@@ -134,6 +111,7 @@ int main(int argc, char** argv) {
     if (*irr_command) return nusselt::app::RunIrradiance(irr);
     if (*info_command) return nusselt::app::RunInfo(info);
     if (*rad_command) return nusselt::app::RunRadiosity(rad);
+    if (*export_command) return nusselt::app::RunExport(exp);
   } catch (const std::exception& e) {
     // nusselt::Error's message starts with its code name ("bad-file: ...").
     std::fprintf(stderr, "nusselt: error: %s\n", e.what());

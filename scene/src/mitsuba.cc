@@ -748,6 +748,11 @@ class Reader {
            "unknown fovAxis '" + axis + "' (x, y, diagonal, smaller, larger)");
     }
     c.vertical_fov_degrees = 2.0 * std::atan(tv) * 180.0 / kPi;
+    // A tiny fov or an extreme film aspect can round the vertical angle to 0 or 180.
+    if (!(c.vertical_fov_degrees > 0.0 && c.vertical_fov_degrees < 180.0)) {
+      Fail(s, "the sensor's fov and film size give a vertical field of view of " +
+                  Num(c.vertical_fov_degrees) + " degrees, outside (0, 180)");
+    }
     c.width = width;
     c.height = height;
     scene_.camera = c;

@@ -243,6 +243,12 @@ TEST(Mitsuba, ErrorsNameTheFileAndLine) {
           "</shape>\n"),
       {":3: '$s' is not defined"});
   bad(Xml("<include filename=\"other.xml\"/>\n"), {":3: <include> is not supported"});
+  // A horizontal fov just below 180 on a film 65536 times taller than wide: the vertical angle
+  // rounds to 180.
+  bad(Xml("<sensor type=\"perspective\"><float name=\"fov\" value=\"179.99999999999\"/>"
+          "<film type=\"hdrfilm\"><integer name=\"width\" value=\"1\"/>"
+          "<integer name=\"height\" value=\"65536\"/></film></sensor>\n"),
+      {":3: the sensor's fov and film size give a vertical field of view of 180"});
   bad(Xml("<shape/>\n"), {":3: <shape> lacks the attribute 'type'"});
   // A degenerate face after the transform: the reader rules, naming the shape's line.
   bad(Xml("<shape type=\"rectangle\"><transform name=\"toWorld\">\n"

@@ -14,7 +14,9 @@
 // - LoadMitsuba with the default options and with permissive ones (allow_non_planar,
 //   allow_missing_materials, two_sided) either returns or throws nusselt::Error kBadFile whose
 //   message names a file of the folder and does not contain "internal:" (a message of that form
-//   means a broken invariant, never bad input); nothing else is thrown, no sanitizer report;
+//   means a broken invariant, never bad input) unless the input itself contains it (messages
+//   quote element names and values: regressions/xml/internal-quoted-from-the-input); nothing
+//   else is thrown, no sanitizer report;
 // - whatever the default options accept, the permissive ones accept with the same faces;
 // - an accepted scene has finite vertices, faces of >= 3 vertices that say their file and line,
 //   material indices in [-1, materials), reflectances in [0, 1], finite non-negative emissions;
@@ -82,6 +84,9 @@ void Write(const fs::path& p, std::string_view bytes) {
   if (!out) Fail("cannot write " + p.string());
 }
 
+// Whether the input contains "internal:" (then a message may quote it).
+bool g_input_says_internal = false;
+
 bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* scene) {
   try {
     *scene = sc::LoadMitsuba(path, options);
@@ -91,7 +96,8 @@ bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* sc
     if (std::getenv("XML_FUZZER_VERBOSE")) std::fprintf(stderr, "xml_fuzzer: %s\n", msg.c_str());
     Expect(e.code() == nusselt::ErrorCode::kBadFile, "error code is not kBadFile: " + msg);
     Expect(msg.find(Folder().string()) != std::string::npos, "error message names no file: " + msg);
-    Expect(msg.find("internal:") == std::string::npos, "an internal error on user input: " + msg);
+    Expect(g_input_says_internal || msg.find("internal:") == std::string::npos,
+           "an internal error on user input: " + msg);
     return false;
   }
 }
@@ -114,7 +120,8 @@ void CheckScene(const sc::Scene& s) {
     Expect(!f.where.file.empty() && f.where.line >= 1, name + "no file and line");
   }
   for (const std::string& w : s.warnings) {
-    Expect(w.find("internal:") == std::string::npos, "an internal warning: " + w);
+    Expect(g_input_says_internal || w.find("internal:") == std::string::npos,
+           "an internal warning: " + w);
   }
   if (s.camera) {
     const sc::Camera& c = *s.camera;
@@ -190,6 +197,7 @@ bool SameGeometry(const sc::Scene& a, const sc::Scene& b) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   const std::size_t nul = bytes.find('\0');
+  g_input_says_internal = bytes.find("internal:") != std::string_view::npos;
   const fs::path& dir = Folder();
   const std::string path = (dir / "scene.xml").string();
   Write(path, bytes.substr(0, nul));

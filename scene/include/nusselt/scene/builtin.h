@@ -18,8 +18,8 @@
 //   armchairs, coffee table, dining table with four chairs, bookshelf with books, TV cabinet with
 //   TV, window frame, mullions and sill, door frame, panels and handle, three framed pictures.
 //   Pieces that rest on the floor or stand against a wall omit the face that touches it, so they
-//   meet the floor and walls along shared edges and T-junctions; several pieces interpenetrate
-//   nothing, but many touch (books side by side, cushions on the sofa base).
+//   meet the floor and walls along shared edges and T-junctions; many pieces touch each other
+//   (books side by side, cushions on the sofa base, table legs on the rug).
 // - The rug lies ON the floor (coplanar, y = 0, facing up). Its faces come before the floor's in
 //   Scene::faces: among coplanar faces the earlier one is in front (exact_scene.h, "Coplanar
 //   faces"), so the rug covers the floor it lies on.
@@ -34,7 +34,7 @@
 //   only is about half as bright.
 // - Camera (Scene::camera): 800 x 600 (4:3), vertical field of view 60 degrees, from the corner
 //   x = 6, z = 4.5 at eye height 1.625 m, looking at the sofa, window and bookshelf.
-// - About 1,300 faces (the test checks 1,000 to 2,000).
+// - 1,245 faces, 36 materials (the test checks 1,000 to 2,000 faces).
 //
 // Face::where is {"builtin:living-room (PART)", 0}, PART naming the piece the face belongs to.
 #pragma once

@@ -55,12 +55,13 @@
 // ## Errors (nusselt::Error kBadFile, "FILE:LINE: reason")
 //
 // Malformed XML (pugixml's reason at its line), a root that is not `<scene>`, an unknown
-// element or one in the wrong place, an unsupported shape (`sphere`, `ply`, `serialized`, ...)
-// or sensor, a missing or duplicated `id`, a `ref` to no BSDF, a missing attribute, a value
-// that is not a number, a NaN or infinite number anywhere (transforms included), a reflectance
-// outside [0, 1] or a negative radiance, a singular transform, a missing or unreadable OBJ
-// (its own error follows), `include`, an undefined `$name`; and a face that breaks the reader
-// rules (validate.h) after its transform.
+// element or one in the wrong place, an unsupported shape (`sphere`, `ply`, `serialized`, ...;
+// an unsupported sensor is a warning and no camera), a missing or duplicated `id`, a `ref` to no
+// BSDF, a missing attribute, a value that is not a number, a NaN or infinite number anywhere
+// (transforms included), a reflectance outside [0, 1] or a negative radiance, a singular transform,
+// a sensor whose vertical field of view is not in (0, 180) or whose transform gives no view
+// direction, a missing or unreadable OBJ (its own error follows), `include`, an undefined `$name`;
+// and a face that breaks the reader rules (validate.h) after its transform.
 #pragma once
 
 #include <string>

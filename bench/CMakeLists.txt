@@ -14,11 +14,14 @@ add_executable(nusselt-bench
   src/implicit_side_bench.cc
   src/compare_along_arc_bench.cc
   src/clip_bench.cc
-  src/irradiance_bench.cc)
+  src/irradiance_bench.cc
+  src/polygon_bsp_bench.cc)
 target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases nusselt_verify_nef nusselt::scene
                                             nusselt_test_support CGAL::CGAL
                                             benchmark::benchmark)
 nusselt_target_options(nusselt-bench)
+# polygon_bsp_build reads the shared scenes (cmake/NusseltScenes.cmake).
+target_compile_definitions(nusselt-bench PRIVATE NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")
 
 # Recorded in the benchmark context ("nusselt_build") so a JSON file says how it was built.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _nusselt_bench_config)

@@ -98,5 +98,6 @@ void RegisterImplicitSideBenchmarks();
 void RegisterCompareAlongArcBenchmarks();
 void RegisterClipBenchmarks();        // clip_intersection/<ours|cgal_nef>/<k> (clip_bench.cc)
 void RegisterIrradianceBenchmarks();  // irradiance_bruteforce/<scene> (irradiance_bench.cc)
+void RegisterPolygonBspBenchmarks();  // polygon_bsp_build/<scene>/<choice> (polygon_bsp_bench.cc)
 
 }  // namespace nusselt::bench

@@ -13,7 +13,8 @@
 //   class           R, D, Z, X: the input classes of verify/src/cases.h.
 // All implementations of one predicate and class run on the same kCases inputs (bench_common.h).
 // clip_intersection/<ours|cgal_nef>/<k> times the intersection of two convex k-gons
-// (clip_bench.cc).
+// (clip_bench.cc); polygon_bsp_build/<scene>/<choice> the 3D BSP build of a real scene with each
+// splitter choice (polygon_bsp_bench.cc).
 // filtered and exact benchmarks carry counters share_{triage,shortcut,refine,expansion,gmp}: the
 // fraction of the cases each stage resolved.
 //
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   RegisterCompareAlongArcBenchmarks();
   RegisterClipBenchmarks();
   RegisterIrradianceBenchmarks();
+  RegisterPolygonBspBenchmarks();
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -42,8 +42,9 @@ struct Result {
   std::size_t fragments = 0;
 };
 
-Result Visibility(const std::vector<ScenePolygon>& scene, const Vec3& x, const Vec3& n) {
-  PolygonBsp bsp(scene);
+Result Visibility(const std::vector<ScenePolygon>& scene, const Vec3& x, const Vec3& n,
+                  const PolygonBspOptions& options = {}) {
+  PolygonBsp bsp(scene, options);
   CoverageBsp cover(x, n);
   Result r;
   std::vector<VisibleFragment> vis;
@@ -350,6 +351,76 @@ TEST(Coverage, CoversAgreesWithInsertion) {
   // Both answers occur often (the test would not notice a constant answer otherwise).
   EXPECT_GT(covered, 1000);
   EXPECT_GT(uncovered, 1000);
+}
+
+// A UV sphere of centre c and radius r: `rings` x `segments` triangles, facing outward.
+void AddSphere(std::vector<ScenePolygon>& s, const Vec3& c, double r, int rings, int segments,
+               int& id) {
+  const auto at = [&](int i, int j) {
+    const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
+    return c + r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+  };
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      const Vec3 a = at(i, j), b = at(i + 1, j), cc = at(i + 1, j + 1), d = at(i, j + 1);
+      if (i > 0) s.push_back(ScenePolygon{{a, b, d}, id++});
+      if (i + 1 < rings) s.push_back(ScenePolygon{{b, cc, d}, id++});
+    }
+  }
+}
+
+TEST(Coverage, SplitterChoicesGiveTheSameVisibility) {
+  // The default splitter choice (thin sides first, through a box hierarchy) and the earlier one
+  // build different trees; both orders are front to back, so every face gets the same form
+  // factor (up to the rounding of the split points), and a closed room sums to 1. The scene is
+  // big enough for the pool of the default build (more than 64 pieces) and has curved parts
+  // (thin sides), interpenetrating boxes (splits) and coplanar overlaps.
+  std::vector<ScenePolygon> scene;
+  int id = 0;
+  AddBox(scene, Vec3(0.0), Vec3(4.0), true, 3, 3, id);
+  AddSphere(scene, Vec3(1.2, 2.6, 1.4), 0.7, 10, 16, id);
+  AddSphere(scene, Vec3(2.9, 1.1, 2.5), 0.5, 8, 12, id);
+  AddBox(scene, Vec3(1.0, 0.5, 0.0), Vec3(2.5, 1.5, 1.0), false, 2, 2, id);
+  AddBox(scene, Vec3(2.0, 1.0, 0.5), Vec3(3.0, 3.5, 1.5), false, 1, 2, id);
+  scene.push_back(Quad(Vec3(0.5, 0.5, 0.0), Vec3(2.0, 0.0, 0.0), Vec3(0.0, 1.5, 0.0), id++));
+  for (std::size_t k = 0; k < scene.size(); ++k) scene[k].rank = static_cast<int>(k);
+  const PolygonBsp thin(scene, PolygonBspOptions{SplitterChoice::kThinSide});
+  const PolygonBsp scored(scene, PolygonBspOptions{SplitterChoice::kScoredSample});
+  EXPECT_GT(thin.split_count(), 0u);
+  std::mt19937_64 g(12);
+  std::uniform_real_distribution<double> u(0.05, 3.95);
+  int tested = 0;
+  for (int i = 0; i < 100 && tested < 16; ++i) {
+    const Vec3 x(u(g), u(g), u(g));
+    const auto in_sphere = [&](const Vec3& c, double r) {
+      const Vec3 d = x - c;
+      return d.x * d.x + d.y * d.y + d.z * d.z < (r + 0.05) * (r + 0.05);
+    };
+    const auto in_box = [&](const Vec3& lo, const Vec3& hi) {
+      return x.x > lo.x && x.x < hi.x && x.y > lo.y && x.y < hi.y && x.z > lo.z && x.z < hi.z;
+    };
+    if (in_sphere(Vec3(1.2, 2.6, 1.4), 0.7) || in_sphere(Vec3(2.9, 1.1, 2.5), 0.5) ||
+        in_box(Vec3(1.0, 0.5, 0.0), Vec3(2.5, 1.5, 1.0)) ||
+        in_box(Vec3(2.0, 1.0, 0.5), Vec3(3.0, 3.5, 1.5))) {
+      continue;
+    }
+    ++tested;
+    const Vec3 n = RandomUnit(g);
+    const Result a = Visibility(scene, x, n, PolygonBspOptions{SplitterChoice::kThinSide});
+    const Result b = Visibility(scene, x, n, PolygonBspOptions{SplitterChoice::kScoredSample});
+    ASSERT_NEAR(a.ff_sum, 1.0, 1e-12) << i;
+    ASSERT_NEAR(b.ff_sum, 1.0, 1e-12) << i;
+    for (const auto& [face, ff] : a.ff_by_id) {
+      const double other = b.ff_by_id.count(face) ? b.ff_by_id.at(face) : 0.0;
+      EXPECT_NEAR(ff, other, 1e-12) << i << " face " << face;
+    }
+    for (const auto& [face, ff] : b.ff_by_id) {
+      if (!a.ff_by_id.count(face)) {
+        EXPECT_NEAR(ff, 0.0, 1e-12) << i << " face " << face;
+      }
+    }
+  }
+  EXPECT_GE(tested, 12);
 }
 
 }  // namespace

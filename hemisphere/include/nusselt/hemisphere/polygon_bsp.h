@@ -75,10 +75,35 @@ struct PlaneSplit {
 PlaneSplit SplitByPlane(std::span<const Vec3> polygon, const Vec3& p0, const Vec3& p1,
                         const Vec3& p2);
 
+// How the build chooses each node's splitter (the order it gives is a valid front-to-back order
+// either way; only the tree's shape, its build time and the number of pieces differ).
+enum class SplitterChoice {
+  // Default. The same scoring as kScoredSample (8 candidates spread over the set, cost 8 splits
+  // + |balance| over every piece of the set), computed through a box hierarchy over the set: a
+  // box on one side of a candidate's plane counts whole, and the tallies of candidates kept from
+  // one node to the next are updated with the pieces that left or joined instead of recounted.
+  // When the chosen plane leaves at most max(64, n / 16) of the n pieces strictly on one side
+  // (the thin side: curved meshes, where every face plane has nearly everything on one side),
+  // only the thin side's pieces are collected (through the boxes) and built as a subtree; the
+  // rest stays one set, so such a node costs what the thin side holds and the boxes the plane
+  // meets, not a pass over the set. Otherwise the set is partitioned as kScoredSample does.
+  // Sets of at most 64 pieces are built as kScoredSample builds them.
+  kThinSide,
+  // The choice of earlier versions: among up to 8 polygons spread over the list, the one whose
+  // plane splits the fewest others, then balances best, each scored against the whole list, at
+  // every node (quadratic in the set size on curved meshes, where every node removes only a few
+  // pieces from the set).
+  kScoredSample,
+};
+
+struct PolygonBspOptions {
+  SplitterChoice splitter = SplitterChoice::kThinSide;  // default kThinSide
+};
+
 class PolygonBsp {
  public:
   // Builds the tree; polygons with fewer than three distinct non-collinear vertices are dropped.
-  explicit PolygonBsp(std::vector<ScenePolygon> polygons);
+  explicit PolygonBsp(std::vector<ScenePolygon> polygons, const PolygonBspOptions& options = {});
 
   // Calls visit(piece) for every piece, front to back as seen from x: a piece is visited before
   // every piece it can hide (pieces coplanar with each other come in increasing rank). Stops early
@@ -95,6 +120,11 @@ class PolygonBsp {
     int front = -1, back = -1;  // subtrees: positive / negative side of Orient(p0, p1, p2, .)
   };
   int Build(std::vector<int> ids);
+  int BuildScored(std::vector<int> ids);
+  std::size_t ChooseScored(const std::vector<int>& ids) const;
+  void SplitPiece(int id, const Node& node, int* front, int* back);
+  void Partition(Node& node, const std::vector<int>& ids, std::size_t first,
+                 std::vector<int>* front, std::vector<int>* back);
   void Conform();
   void Decompose();
   bool Visit(int node, const Vec3& x, const std::function<bool(const ScenePolygon&)>& visit) const;
@@ -103,6 +133,8 @@ class PolygonBsp {
   std::vector<Node> nodes_;
   int root_ = -1;
   std::size_t splits_ = 0;
+  PolygonBspOptions options_;
+  std::vector<char> alive_;  // Build's scratch: 1 for the pieces in a pool being built
 };
 
 }  // namespace nusselt::hemisphere

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -19,6 +21,9 @@ namespace nusselt::hemisphere {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Polygons whose vertices all lie below this elevation (sine of it, as N . a) are also measured
+// by the curtain sum (CurtainSum); a choice between two exact formulas, not a decision.
+constexpr double kCurtainElevation = 0.25;
 
 double Dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 Vec3 Cross(const Vec3& a, const Vec3& b) {
@@ -155,6 +160,185 @@ void Validate(std::span<const Vec3> d, const Vec3& n) {
   }
 }
 
+// N . v with a relative error of a few eps however much the three products cancel: each product
+// is split exactly by an FMA (an explicit call: the build's -ffp-contract=off only stops the
+// compiler from inventing them) and the six parts summed compensated.
+double AccurateDot(const Vec3& n, const Vec3& v) {
+  Sum sum;
+  for (int k = 0; k < 3; ++k) {
+    const double p = n[k] * v[k];
+    sum.Add(p);
+    sum.Add(std::fma(n[k], v[k], -p));
+  }
+  return sum.Value();
+}
+
+// The 16 Gauss-Legendre nodes and weights on [-1, 1], computed once by Newton's iteration on
+// P_16 (no table to mistype); accurate to a few eps.
+struct GaussLegendre16 {
+  double x[16], w[16];
+  GaussLegendre16() {
+    constexpr int kN = 16;
+    for (int i = 0; i < kN; ++i) {
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (kN + 0.5)), dp = 1.0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1.0, p1 = z;
+        for (int k = 2; k <= kN; ++k) {
+          const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = kN * (z * p1 - p0) / (z * z - 1.0);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::fabs(dz) < 1e-17) break;
+      }
+      x[i] = z;
+      w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+  }
+};
+
+// int_{psi0}^{psi1} s^2 sin^2 psi / (c^2 + s^2 sin^2 psi) d psi (s = sin t, c = cos t), the
+// curtain integrand, by composite 16-point Gauss-Legendre. Its poles nearest the real axis are
+// at imaginary distance asinh(c / s); panels no wider than half of that make the rule's error
+// about 4^-32 relative, for a positive integrand, so the sum has no cancellation. At most
+// kPanels panels (nearly vertical circles over a wide azimuth are then less accurate).
+double CurtainQuadrature(double s, double c, double psi0, double psi1) {
+  static const GaussLegendre16 gl;
+  constexpr int kPanels = 512;
+  const double width = psi1 - psi0;
+  const double reach = 0.5 * std::asinh(c / s);
+  const int panels =
+      reach > 0.0 ? std::clamp(static_cast<int>(std::ceil(width / reach)), 1, kPanels) : kPanels;
+  const double h = width / panels;
+  Sum sum;
+  for (int k = 0; k < panels; ++k) {
+    const double mid = psi0 + (k + 0.5) * h;
+    for (int i = 0; i < 16; ++i) {
+      const double sp = std::sin(mid + 0.5 * h * gl.x[i]);
+      const double q = s * s * sp * sp;
+      sum.Add(0.5 * h * gl.w[i] * q / (c * c + q));
+    }
+  }
+  return sum.Value();
+}
+
+// 2 pi FF as a sum of curtains, for polygons near the horizon (header: "Polygons near the
+// horizon"). The curtain of edge a -> b is the region between its arc and the horizon, bounded by
+// the meridians through a and b; Lambert's formula on it has only the arc's term and the horizon
+// arc's -phi (meridian arcs lie in planes through N), and the curtains of all edges add up to the
+// polygon plus the horizon loop, whose term is -sum phi_i = -2 pi w (w the polygon's winding
+// about N). So 2 pi FF = sum_i T_i + 2 pi w with
+//   T_i = -int_{a -> b} sin^2(elevation) d(azimuth),
+// which is O(h^2) for an edge within h of the horizon, where Lambert's own terms are O(1) and
+// cancel. For an edge whose circle has unit normal n with cos t = N . n >= 0 (counter-clockwise
+// about N; otherwise the edge is reversed and the integral negated), inclination t and ascending
+// node m = N x n / |N x n|, the elevation e at azimuth psi from m satisfies tan e = tan t sin psi,
+// and with delta = 1 - cos t = sin^2 t / (1 + cos t),
+//   int sin^2 e d psi = delta psi - cos t atan(X(psi)),  X = delta sin psi cos psi /
+//                                                            (1 - delta cos^2 psi),
+// (from psi - cos t atan(tan psi / cos t), with psi - atan(tan psi / cos t) = -atan X; the right
+// side is smooth for every psi). Every quantity that carries the answer is O(delta) and computed
+// with a relative error of a few eps: the elevations z_i = N . a_i by AccurateDot, N x (a x b) =
+// a z_b - b z_a from them, delta from sin t; the azimuths need only an absolute error of eps.
+// *magnitude receives sum |T_i|, the scale of the absolute error (a few eps times it).
+double CurtainSum(std::span<const Vec3> d, const Vec3& n_in, double* magnitude) {
+  const std::size_t m = d.size();
+  int ne = 0;
+  std::frexp(MaxAbs(n_in), &ne);
+  const Vec3 ns = Ldexp(n_in, -ne);  // exact: |N| in [0.5, 1.75), no product overflows
+  const double nl = Length(ns);
+  const Vec3 n = ns / nl;
+  std::vector<Dir> a;
+  std::vector<double> z(m);
+  a.reserve(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    a.push_back(MakeDir(d[i], 0, 1.0));
+    // N . d / (|N| |d|): the dot product is accurate, the two divisions add 2 eps.
+    z[i] = AccurateDot(ns, a[i].p) / nl / a[i].r;
+  }
+  Sum total, winding;
+  double mag = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t j = (i + 1) % m;
+    // a_i x a_j = (s x e) / 2 from the accurate difference e and sum s (UnitDiffSum): its error
+    // is eps times its own length, so N . (a_i x a_j) and the inclination are accurate even for
+    // a short edge on a nearly vertical circle, where they are tiny.
+    const DiffSum es = UnitDiffSum(a[i], a[j]);
+    Vec3 c = 0.5 * Cross(es.s, es.e);
+    Vec3 e = es.e;
+    Vec3 p = a[i].a;
+    double zp = z[i], zq = z[j];
+    const double nc = Dot(n, c);
+    // Signed azimuth from a_i to a_j: atan2(N . (a x b), a_h . b_h), a_h . b_h = a . b - z_a z_b
+    // with a . b = (|s|^2 - |e|^2) / 4.
+    const double ab = 0.25 * (Dot(es.s, es.s) - Dot(es.e, es.e));
+    const double phi = std::atan2(nc, ab - zp * zq);
+    winding.Add(phi);
+    double sign = -1.0;  // T = -integral
+    if (nc < 0.0) {      // integrate along b -> a, counter-clockwise about N
+      c = -c;
+      e = -e;
+      p = a[j].a;
+      std::swap(zp, zq);
+      sign = 1.0;
+    }
+    // N x (p x q) = p (N . q) - q (N . p) = p (z_q - z_p) - e z_p, with e = q - p.
+    const Vec3 w = p * (zq - zp) - e * zp;
+    const double lw = Length(w), lc = Length(c);
+    if (!(lw > 0.0) || !(lc > 0.0)) continue;  // on the horizon (or a zero edge): T = 0
+    const double sin_t = lw / lc;
+    const double cos_t = std::fabs(nc) / lc;
+    const double delta = sin_t * sin_t / (1.0 + cos_t);
+    // Azimuth psi from the node nearer to p: the ascending one mu, or the descending one -mu
+    // (X has period pi, so the integral is the same), so that psi near 0 keeps its relative
+    // accuracy (psi near pi would carry an absolute error of ulp(pi), fatal on a short edge of a
+    // nearly vertical circle, whose X swings over psi ~ cos t).
+    Vec3 mu = w / lw;
+    double node = 1.0;  // +1: from the ascending node, -1: from the descending one
+    if (Dot(p, mu) < 0.0) mu = -mu, node = -1.0;
+    const Vec3 nu = Cross(n, mu);  // 90 degrees further counter-clockwise
+    double psi_p = std::atan2(Dot(p, nu), Dot(p, mu));
+    // Near the node psi comes from p's accurate elevation instead (tan e = tan t sin psi, sign
+    // by the node): the rounded p carries an absolute error of eps in psi, against which the
+    // integrand of a nearly vertical circle changes over psi ~ cos t.
+    const double tan_e = zp / std::sqrt((1.0 - zp) * (1.0 + zp));
+    const double sin_psi = tan_e * cos_t / sin_t;
+    if (std::fabs(sin_psi) < 0.5) psi_p = node * std::asin(sin_psi);
+    const double psi_q = psi_p + std::fabs(phi);
+    // 1 - delta cos^2 psi = sin^2 psi + cos t cos^2 psi (no cancellation when delta ~ 1); zero
+    // only on a vertical circle (cos t = 0), whose atan terms are multiplied by 0.
+    const auto x = [&](double psi) {
+      const double sp = std::sin(psi), cp = std::cos(psi);
+      const double den = sp * sp + cos_t * cp * cp;
+      return den > 0.0 ? delta * sp * cp / den : 0.0;
+    };
+    // delta (psi_q - psi_p) - cos t (atan X(psi_q) - atan X(psi_p)).
+    Sum integral;
+    integral.Add(delta * std::fabs(phi));
+    integral.Add(-cos_t * std::atan(x(psi_q)));
+    integral.Add(cos_t * std::atan(x(psi_p)));
+    double value = integral.Value();
+    double scale = std::fabs(delta * phi) + 2.0 * std::fabs(cos_t * std::atan(x(psi_q)));
+    // The closed form cancels where the integrand is small against delta (an edge near its
+    // node: relative loss ~ (delta |phi| / value)); there the positive integrand is summed.
+    if (16.0 * std::fabs(value) < std::fabs(delta * phi)) {
+      value = CurtainQuadrature(sin_t, cos_t, psi_p, psi_q);
+      scale = 4.0 * std::fabs(value);
+    }
+    const double t = sign * value;
+    total.Add(t);
+    // w = N x (p x q) errs by about eps max(|z_p|, |z_q|) (the elevations' difference and e z_p),
+    // relative to |w|; delta, hence T, twice that: large for a short edge far above the horizon.
+    mag += scale * (1.0 + std::max(std::fabs(zp), std::fabs(zq)) / lw);
+  }
+  const double w = std::nearbyint(winding.Value() / kTwoPi);
+  total.Add(kTwoPi * w);
+  *magnitude = mag + std::fabs(kTwoPi * w);
+  return total.Value();
+}
+
 // Error bound of the header, to first order in eps (eps = 2^-53, every operation rounded to
 // nearest, no FMA: the target is built with -ffp-contract=off).
 //  - Each fan side u_k, e_k comes from UnitDiffSum with an error of about 10 eps |d_j - d_i| /
@@ -218,6 +402,8 @@ PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_
   Sum omega_v;  // solid angle, fan from a_0
   Sum omega_n;  // solid angle, fan from N
   double max_uu = 0.0;
+  double lambert_scale = 0.0;  // sum of |terms| of fan and arcs: the scale of their error
+  double max_z = -1.0;         // largest elevation N . a_i (rounded: it only picks a formula)
 
   // Edge i -> j with e = a_j - a_i, s = a_j + a_i (orthogonal, |e|^2 + |s|^2 = 4): the arc
   // correction of Lambert's formula and the triangle (N, a_i, a_j).
@@ -231,7 +417,9 @@ PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_
       const double sc = Length(c);
       if (sc > 0.0) {
         const double gamma = 2.0 * std::atan2(std::sqrt(ee), std::sqrt(ss));
-        arcs.Add(GammaMinusSin(gamma) * (nc / sc));
+        const double term = GammaMinusSin(gamma) * (nc / sc);
+        arcs.Add(term);
+        lambert_scale += std::fabs(term);
       }
     }
     if (want_sa) {
@@ -243,11 +431,13 @@ PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_
   };
 
   const Dir d0 = MakeDir(d[0], scale, factor);
+  max_z = Dot(n, d0.a);
   Dir prev = d0;
   Vec3 u_prev(0.0);  // u_{k-1}
   double uu_prev = 0.0;
   for (std::size_t k = 1; k < m; ++k) {
     const Dir cur = MakeDir(d[k], scale, factor);
+    max_z = std::max(max_z, Dot(n, cur.a));
     const DiffSum es = UnitDiffSum(prev, cur);  // a_k -+ a_{k-1}
     const Vec3& e = es.e;
     const double ee = Dot(e, e);
@@ -257,7 +447,11 @@ PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_
     max_uu = std::max(max_uu, uu);
     if (k >= 2) {  // fan triangle (a_0, a_{k-1}, a_k)
       const Vec3 x = TriangleCross(u_prev, e, u, uu_prev, ee, uu);
-      if (want_ff) fan.Add(Dot(n, x));
+      if (want_ff) {
+        const double term = Dot(n, x);
+        fan.Add(term);
+        lambert_scale += std::fabs(term);
+      }
       if (want_sa) {
         // det(a_0, a_{k-1}, a_k) = a_0 . (u_{k-1} x u_k); denominator
         // 1 + a_0.a_{k-1} + a_0.a_k + a_{k-1}.a_k = 4 - (|u_{k-1}|^2 + |u_k|^2 + |e|^2) / 2.
@@ -278,6 +472,16 @@ PolygonMeasure Evaluate(std::span<const Vec3> d_in, const Vec3& n_in, bool want_
     Sum total = fan;
     total.Add(arcs.Value());
     out.form_factor = total.Value() / kTwoPi;
+    // Near the horizon Lambert's terms cancel (FF ~ h^2, terms O(1)); the curtain sum's terms
+    // are O(h^2) themselves. Both are identities; the one with the smaller error scale is kept.
+    if (max_z <= kCurtainElevation) {
+      std::vector<Vec3> scaled;
+      scaled.reserve(m);
+      for (const Vec3& v : d) scaled.push_back(factor != 0.0 ? v * factor : Ldexp(v, scale));
+      double curtain_scale = 0.0;
+      const double curtain = CurtainSum(scaled, n_in, &curtain_scale);
+      if (curtain_scale < lambert_scale) out.form_factor = curtain / kTwoPi;
+    }
   }
   // Vertex apex while every diagonal from a_0 is shorter than 60 degrees (chord 1): the
   // denominators then stay >= 1 and no diagonal is near antipodal; otherwise apex N.

@@ -337,22 +337,75 @@ TEST(FormFactor, PerpendicularRectangles) {
   std::printf("[ stats    ] perpendicular rectangles: max rel err %.3g\n", worst);
 }
 
-TEST(FormFactor, ThinStripsOnTheHorizonDegradeAsDocumented) {
+TEST(FormFactor, ThinStripsOnTheHorizon) {
   // A perpendicular rectangle of height h = a / c << 1 is a strip hugging the horizon: FF ~ h^2
-  // while Lambert's edge terms are O(1), so the relative error grows like eps / h^2 (header).
+  // while Lambert's edge terms are O(1) and cancel; the curtain sum keeps the relative error at a
+  // few eps for every h (header).
   Rng rng(4);
   double worst = 0.0;
   for (int i = 0; i < 5000; ++i) {
     const double c = rng.LogRange(1e-3, 1e3);
-    const double h = rng.LogRange(1e-5, 0.1);
+    const double h = rng.LogRange(1e-12, 0.1);
     const double a = c * h, b = c * rng.LogRange(1e-3, 1e6);
     const double want = PerpendicularRectangleFormFactor(a, b, c);
     const double got = FormFactor(PerpendicularRectangle(a, b, c), kUp);
     const double rel = std::fabs(got - want) / want;
-    ASSERT_LE(rel, 8.0 * kEps / (h * h)) << "a " << a << " b " << b << " c " << c;
-    worst = std::max(worst, rel / (kEps / (h * h)));
+    ASSERT_LE(rel, 1e-13) << "a " << a << " b " << b << " c " << c;
+    worst = std::max(worst, rel);
   }
-  std::printf("[ stats    ] thin horizon strips: max rel err / (eps / h^2) %.3g\n", worst);
+  std::printf("[ stats    ] thin horizon strips: max rel err %.3g\n", worst);
+}
+
+TEST(FormFactorVsMpfr, PolygonsWithinHOfTheHorizon) {
+  // Polygons whose vertices all lie within h of the horizon (elevations in [0, h], h = 1e-3 ..
+  // 1e-12), against Lambert's formula in 256 bits on the same doubles: relative error <= 1e-12.
+  // Quads (two low vertices, two high ones) and triangles, up to a radian wide, for N along z
+  // (elevations exactly 0 possible) and for random N (every elevation rounded into the doubles).
+  Rng rng(41);
+  double worst = 0.0;
+  int cases = 0;
+  for (int e = 3; e <= 12; ++e) {
+    const double h = std::pow(10.0, -e);
+    for (int i = 0; i < 60; ++i) {
+      const bool axis = i % 2 == 0;
+      const Frame f = MakeFrame(axis ? kUp : rng.UnitVector());
+      const Vec3 n = axis ? kUp : f.w;
+      const double dist = rng.LogRange(1e-2, 1e2);
+      const auto dir = [&](double phi, double elev) {
+        return dist * (std::cos(elev) * (std::cos(phi) * f.t1 + std::sin(phi) * f.t2) +
+                       std::sin(elev) * f.w);
+      };
+      const double phi0 = rng.Range(0, 2 * kPi), width = rng.LogRange(1e-2, 1.0);
+      // The low side's arc rises to at most lo / cos(width / 2) < 0.35 h: below the high side.
+      const double lo0 = axis && i % 4 == 0 ? 0.0 : 0.3 * h * rng.Range(0, 1);
+      const double lo1 = axis && i % 4 == 0 ? 0.0 : 0.3 * h * rng.Range(0, 1);
+      const double hi0 = h * rng.Range(0.7, 1.0), hi1 = h * rng.Range(0.7, 1.0);
+      std::vector<Vec3> d;
+      if (i % 3 == 2) {
+        d = {dir(phi0, lo0), dir(phi0 + width, lo1), dir(phi0 + 0.5 * width, hi0)};
+      } else {
+        d = {dir(phi0, lo0), dir(phi0 + width, lo1), dir(phi0 + width, hi1), dir(phi0, hi0)};
+      }
+      if (axis && i % 4 == 0) {
+        for (Vec3& v : d) {
+          if (std::fabs(v.z) < 0.1 * h * dist) v.z = 0.0;  // exactly on the horizon
+        }
+      }
+      Reference ref = ComputeReference(d, n);
+      if (ref.ff < 0) {
+        std::reverse(d.begin(), d.end());
+        ref = ComputeReference(d, n);
+      }
+      ASSERT_GT(ref.ff, 0.0);
+      const double got = FormFactor(d, n);
+      const double rel = std::fabs(got - ref.ff) / ref.ff;
+      ASSERT_LE(rel, 1e-12) << "h " << h << " case " << i << " ff " << ref.ff << " got " << got;
+      worst = std::max(worst, rel);
+      ++cases;
+    }
+  }
+  std::printf("[ stats    ] %d polygons within 1e-3 .. 1e-12 of the horizon: max rel err %.3g\n",
+              cases, worst);
 }
 
 TEST(FormFactor, RectanglesSeenFromAnOffsetPoint) {

@@ -86,12 +86,28 @@
 //     the parallel-rectangle closed form over ratios 1e-6 .. 1e6;
 //   - large and nearly hemispherical polygons: absolute error of a few eps (measured <= 4.5e-16);
 //     the hemisphere itself gives 1, a closed box seen from its floor sums to 1, to 4.5e-16;
-//   - edge-on polygons (plane through or near x) and polygons hugging the horizon: FF is tiny
-//     compared with S and only the absolute bound holds (measured <= 2.5e-18 resp. 6.3e-17
-//     absolute). Lambert's edge sum itself cancels there: for a perpendicular rectangle of height
-//     h (relative to its distance) standing on the horizon, FF ~ h^2 while the two long edges'
-//     terms are O(1), so the relative error grows like eps / h^2 (measured <= 6.6 eps / h^2;
-//     4.2e-14 for h >= 0.1).
+//   - edge-on polygons (plane through or near x): FF is tiny compared with S and only the
+//     absolute bound holds (measured <= 2.5e-18 absolute).
+//
+// ## Polygons near the horizon
+//
+// Lambert's edge sum itself cancels for a polygon within h of the horizon: for a perpendicular
+// rectangle of height h (relative to its distance) standing on the horizon, FF ~ h^2 while the
+// two long edges' terms are O(1), a relative error of eps / h^2. When every vertex lies below
+// elevation asin(1/4), the form factor is also evaluated as a sum of curtains (form_factor.cc,
+// CurtainSum): 2 pi FF = sum_i T_i + 2 pi w, T_i = -int_{edge i} sin^2(elevation) d(azimuth)
+// (the region between the edge and the horizon; w the winding about N), each T_i being O(h^2)
+// for an edge within h of the horizon. Each T_i comes from a closed form in the edge circle's
+// inclination t (delta = 1 - cos t from sin t, accurate) and the azimuths from its node, or,
+// where that closed form cancels (an edge near its node), from 16-point Gauss-Legendre on the
+// positive integrand; the elevations N . d_i are accurate dot products (FMA-split). Of the two
+// identities the one with the smaller error scale is returned (a measurement choice, no
+// decision). Measured against MPFR (256 bits, same doubles): <= 2.2e-13 relative for quads and
+// triangles with vertex elevations in [0, h], h = 1e-3 .. 1e-12, up to a radian wide, N along an
+// axis or random; <= 5.3e-14 for perpendicular strips of height 1e-12 .. 0.1. Not covered by
+// that figure: polygons much thinner than their height above the horizon (their upper and lower
+// curtains cancel, relative error ~ eps h / thickness) and edges of nearly vertical circles
+// spanning far more azimuth than cos t (the quadrature stops at 512 panels).
 // Results below ~1e-290 lose relative accuracy to underflow.
 //
 // ## Solid angle (steradians)

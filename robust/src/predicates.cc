@@ -288,10 +288,6 @@ Sign PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v) {
   return PlaneSideSlow(x, n, v);
 }
 
-Sign CircleSide(const Vec3& x, const GreatCircle& c, const Vec3& v) {
-  return c.is_plane() ? PlaneSide(x, c.n(), v) : Orient(x, c.a(), c.b(), v);
-}
-
 Sign ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
                   const GreatCircle& c3) {
   const internal::TriageValue t = internal::triage::ImplicitSide(x, c1, c2, c3);
@@ -302,8 +298,9 @@ Sign ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
   return ImplicitSideSlow(x, c1, c2, c3);
 }
 
-Sign CompareAlongArc(const Vec3& x, const Vec3& a, const Vec3& b, const GreatCircle& d1,
-                     const GreatCircle& d2) {
+namespace {
+[[gnu::noinline]] Sign CompareAlongArcSlow(const Vec3& x, const Vec3& a, const Vec3& b,
+                                           const GreatCircle& d1, const GreatCircle& d2) {
   // The side tests also reject non-finite input (every argument enters one of them).
   const Sign s1a = internal::SideSign(x, d1, a), s1b = internal::SideSign(x, d1, b);
   const Sign s2a = internal::SideSign(x, d2, a), s2b = internal::SideSign(x, d2, b);
@@ -318,6 +315,20 @@ Sign CompareAlongArc(const Vec3& x, const Vec3& a, const Vec3& b, const GreatCir
   const internal::Decided d = internal::ImplicitSideChain(x, GreatCircle::Edge(a, b), d2, d1);
   internal::Count(internal::tls_stats.compare_along_arc, d.stage);
   return sigma1 * sigma2 * d.sign;
+}
+}  // namespace
+
+Sign CompareAlongArc(const Vec3& x, const Vec3& a, const Vec3& b, const GreatCircle& d1,
+                     const GreatCircle& d2) {
+  // One pass over the side values and the determinant (triage_inline.h); everything else,
+  // including the precondition's error, is on the slow path.
+  const internal::triage::CompareAlongArcTriage t =
+      internal::triage::CompareAlongArc(x, a, b, d1, d2);
+  if (t.certain) [[likely]] {
+    ++internal::tls_stats.compare_along_arc.triage;
+    return t.sign;
+  }
+  return CompareAlongArcSlow(x, a, b, d1, d2);
 }
 
 PredicateStats ThreadPredicateStats() { return internal::tls_stats; }

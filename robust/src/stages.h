@@ -40,6 +40,12 @@ TriageValue ImplicitSideTriageValue(const Vec3& x, const GreatCircle& c1, const 
 std::optional<Sign> ImplicitSideTriage(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
                                        const GreatCircle& c3);
 
+// CompareAlongArc's triage: the four side values and its degree-6 determinant in one pass. A
+// certain sign, or nullopt when any of the five values is uncertain or when the side values show
+// that the precondition fails (the public predicate then decides or throws on its slow path).
+std::optional<Sign> CompareAlongArcTriage(const Vec3& x, const Vec3& a, const Vec3& b,
+                                          const GreatCircle& d1, const GreatCircle& d2);
+
 // ---- Exact stages: shortcuts, then expansions or GMP. Exact for every finite input. ----
 Decided OrientExact(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c);
 Decided PlaneSideExact(const Vec3& x, const Vec3& n, const Vec3& v);

@@ -42,6 +42,13 @@ std::optional<Sign> ImplicitSideTriage(const Vec3& x, const GreatCircle& c1, con
   return triage::Certain(triage::ImplicitSide(x, c1, c2, c3));
 }
 
+std::optional<Sign> CompareAlongArcTriage(const Vec3& x, const Vec3& a, const Vec3& b,
+                                          const GreatCircle& d1, const GreatCircle& d2) {
+  const triage::CompareAlongArcTriage t = triage::CompareAlongArc(x, a, b, d1, d2);
+  if (!t.certain) return std::nullopt;
+  return t.sign;
+}
+
 double OrientNaive(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 d = a - x, e = b - x, f = c - x;
   return d.x * (e.y * f.z - e.z * f.y) + d.y * (e.z * f.x - e.x * f.z) +

@@ -123,8 +123,12 @@ inline CircleTerms Terms(const Vec3& x, const GreatCircle& c) {
 // Underflow: each side value carries at most the eta terms bounded for Orient (d), below
 // tA = |A|_1 2^-960 + 2^-1020 (tB likewise); multiplied by the other side value (at most its
 // permanent, below pB3 = |B|_1 M3 and so on, see below) and added to the eta of the two final
-// products, they are covered by 2 (tA (pB3 + pB2) + tB (pA2 + pA3) + tA tB) + 2^-1020. A product
-// in this term that underflows is below 2^-1074, inside the constant.
+// products, they are covered by 2 (tA ((pB3 + pB2) + tB) + tB (pA2 + pA3)) + 2^-1020 (tA tB folded
+// into the first product: the factor 2 covers the roundings of this term). A product in this term
+// that underflows is below 2^-1074, inside the constant. The term is written so that for inputs
+// of ordinary size no product in it underflows: tA tB alone (about 2^-1918 for unit inputs) would,
+// and an underflowing product takes a slow microcode path on some cores (on the AMD EPYC 7002
+// series it more than doubled the time of the whole triage).
 inline constexpr double kImplicitSideErr = (18.0 + 1024.0 * kU) * kU;
 
 // Puts an edge circle first: det(n1, n2, n3) = sign * det(e, o2, o3) with e an edge circle.
@@ -144,8 +148,11 @@ inline bool EdgeFirst(const GreatCircle& c1, const GreatCircle& c2, const GreatC
   return true;
 }
 
-inline TriageValue ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
-                                const GreatCircle& c3) {
+// Always inlined: GCC's size heuristic otherwise keeps it out of line, and the call (arguments
+// spilled, the pair returned through registers) is a measurable part of a 20-ns predicate.
+[[gnu::always_inline]] inline TriageValue ImplicitSide(const Vec3& x, const GreatCircle& c1,
+                                                       const GreatCircle& c2,
+                                                       const GreatCircle& c3) {
   const GreatCircle *e, *o2, *o3;
   int sign;
   if (!EdgeFirst(c1, c2, c3, e, o2, o3, sign)) {
@@ -173,11 +180,67 @@ inline TriageValue ImplicitSide(const Vec3& x, const GreatCircle& c1, const Grea
   const double perm = pa2 * pb3 + pb2 * pa3;
   const double ta = sa * 0x1p-960 + 0x1p-1020;
   const double tb = sb * 0x1p-960 + 0x1p-1020;
-  const double tiny = 2.0 * ((ta * (pb3 + pb2) + tb * (pa2 + pa3)) + ta * tb) + 0x1p-1020;
+  const double tiny = 2.0 * (ta * ((pb3 + pb2) + tb) + tb * (pa2 + pa3)) + 0x1p-1020;
   // d is finite exactly when nothing overflowed in its evaluation (an infinity never turns
   // finite again without a NaN). The grouped permanent need not overflow with it, so
   // (d - d), NaN for an infinite d and 0 otherwise, makes such a triage uncertain.
   return {sign < 0 ? -d : d, (kImplicitSideErr * perm + tiny) + (d - d)};
+}
+
+// ---- CompareAlongArc: four side values and the degree-6 determinant in one pass ----
+//
+// CompareAlongArc(x, a, b, d1, d2) = s1 s2 sign(D) with D = L2(A) L1(B) - L2(B) L1(A) (the
+// ImplicitSide determinant of Edge(a, b), d2, d1 with the arc's circle first) and s_i the exact
+// sign of L_i(A) = n_i . A when it is not zero. The four side values are exactly the ones that
+// D is made of, so one evaluation gives both the signs and D:
+// (1) Each side value L(v) = (v.x n.x + v.y n.y) + v.z n.z is a 3x3 determinant (edge circle) or
+//     a dot product (plane circle) evaluated as in Orient or PlaneSide (the row of v outermost);
+//     its permanent is computed as Q = (|v.x| m.x + |v.y| m.y) + |v.z| m.z, and
+//     kOrientErr Q + t(v), t(v) = |v|_1 2^-960 + 2^-1020, bounds its error for both kinds
+//     (kOrientErr >= kPlaneSideErr, t(v) >= 2^-1020): Orient's derivation (a)-(d).
+// (2) D is evaluated as in ImplicitSide with the permanents Q in place of |A|_1 M_k: Q is the
+//     permanent of the side value itself, computed in 5 roundings from the rounded differences,
+//     and the bound of D needs at most ten (ImplicitSide's derivation), so kImplicitSideErr and
+//     the same underflow term hold.
+// The triage is certain only when all four side values and D are; with certain side values the
+// precondition is s(L_i(A)) != s(L_i(B)), which is checked here (the slow path throws otherwise).
+struct CompareAlongArcTriage {
+  bool certain;
+  Sign sign;
+};
+
+[[gnu::always_inline]] inline CompareAlongArcTriage CompareAlongArc(const Vec3& x, const Vec3& a,
+                                                                    const Vec3& b,
+                                                                    const GreatCircle& d1,
+                                                                    const GreatCircle& d2) {
+  const double ax = a.x - x.x, ay = a.y - x.y, az = a.z - x.z;
+  const double bx = b.x - x.x, by = b.y - x.y, bz = b.z - x.z;
+  const CircleTerms t1 = Terms(x, d1), t2 = Terms(x, d2);
+  const double l1a = (ax * t1.nx + ay * t1.ny) + az * t1.nz;
+  const double l1b = (bx * t1.nx + by * t1.ny) + bz * t1.nz;
+  const double l2a = (ax * t2.nx + ay * t2.ny) + az * t2.nz;
+  const double l2b = (bx * t2.nx + by * t2.ny) + bz * t2.nz;
+  const double aax = std::fabs(ax), aay = std::fabs(ay), aaz = std::fabs(az);
+  const double abx = std::fabs(bx), aby = std::fabs(by), abz = std::fabs(bz);
+  const double q1a = (aax * t1.mx + aay * t1.my) + aaz * t1.mz;
+  const double q1b = (abx * t1.mx + aby * t1.my) + abz * t1.mz;
+  const double q2a = (aax * t2.mx + aay * t2.my) + aaz * t2.mz;
+  const double q2b = (abx * t2.mx + aby * t2.my) + abz * t2.mz;
+  const double ta = ((aax + aay) + aaz) * 0x1p-960 + 0x1p-1020;
+  const double tb = ((abx + aby) + abz) * 0x1p-960 + 0x1p-1020;
+  const double d = l2a * l1b - l2b * l1a;
+  const double perm = q2a * q1b + q2b * q1a;
+  const double tiny = 2.0 * (ta * ((q1b + q2b) + tb) + tb * (q2a + q1a)) + 0x1p-1020;
+  // d - d: NaN when d overflowed (see ImplicitSide).
+  const double bound = (kImplicitSideErr * perm + tiny) + (d - d);
+  // Side values: the sign bits of L_i(A) and L_i(B) must differ (the circle crosses the arc).
+  const bool sides =
+      std::fabs(l1a) > kOrientErr * q1a + ta && std::fabs(l1b) > kOrientErr * q1b + tb &&
+      std::fabs(l2a) > kOrientErr * q2a + ta && std::fabs(l2b) > kOrientErr * q2b + tb &&
+      std::signbit(l1a) != std::signbit(l1b) && std::signbit(l2a) != std::signbit(l2b);
+  // s1 s2 sign(D): the three sign bits combined.
+  const bool negative = std::signbit(l1a) ^ std::signbit(l2a) ^ std::signbit(d);
+  return {sides && std::fabs(d) > bound, negative ? Sign::Negative : Sign::Positive};
 }
 
 }  // namespace nusselt::robust::internal::triage

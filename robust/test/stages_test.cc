@@ -82,8 +82,8 @@ TEST(PlaneSideStages, TriageBoundAndExactStages) {
   for (int i = 0; i < 50000; ++i) {
     const double scale = std::ldexp(1.0, rng.Int(-100, 100));
     const Vec3 x = rng.Point() * scale, n = rng.Point();
-    const Vec3 v = i % 2 ? rng.Ulps(x + rng.Sym() * Vec3(n.y, -n.x, 0.0) * scale, 3)
-                         : rng.Point() * scale;
+    const Vec3 v =
+        i % 2 ? rng.Ulps(x + rng.Sym() * Vec3(n.y, -n.x, 0.0) * scale, 3) : rng.Point() * scale;
     const mpq_class exact = testing::PlaneSideValue(x, n, v);
     worst = std::max(worst, CheckBound(exact, PlaneSideTriageValue(x, n, v)));
     const Sign ref = testing::SignOfQ(exact);
@@ -385,6 +385,46 @@ TEST(StagesReached, CompareAlongArc) {
                   compare(Scaled(a, 130), Scaled(b, 130), ScaledCircle(near.c2, 130),
                           ScaledCircle(near.c3, 130)),
                   "compare_along_arc gmp");
+}
+
+// CompareAlongArc's one-pass triage: certain only with the right sign and the precondition met,
+// on arcs crossed near one point (tiny determinant) and near an endpoint (tiny side value), at
+// scales 2^-40 ... 2^40, edges and planes.
+TEST(CompareAlongArcStages, TriageCertainOnlyWhenRight) {
+  Rng rng(16);
+  int certain = 0, uncertain = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double scale = std::ldexp(1.0, rng.Int(-40, 40));
+    const Vec3 x = rng.Point() * scale, a = rng.Point() * scale, b = rng.Point() * scale;
+    const auto crossing = [&](double t) {
+      const Vec3 p = rng.Ulps(a + t * (b - a), 2);
+      if (rng.Int(0, 3) == 0) {
+        const Vec3 d = p - x, w = rng.Point();
+        return GreatCircle::Plane(
+            Vec3(d.y * w.z - d.z * w.y, d.z * w.x - d.x * w.z, d.x * w.y - d.y * w.x));
+      }
+      return GreatCircle::Edge(p, rng.Point() * scale);
+    };
+    const double t = i % 3 == 0 ? std::ldexp(1.0, rng.Int(-50, -1)) : 0.5 * (rng.Sym() + 1.0);
+    const GreatCircle d1 = crossing(t), d2 = crossing(i % 2 ? t : 0.5 * (rng.Sym() + 1.0));
+    const auto side = [&](const GreatCircle& d, const Vec3& v) {
+      return testing::SignOfQ(
+          testing::Dot(testing::NormalQ(x, d), testing::Sub(testing::Q(v), testing::Q(x))));
+    };
+    const bool precondition = side(d1, a) != side(d1, b) && side(d2, a) != side(d2, b);
+    const auto s = CompareAlongArcTriage(x, a, b, d1, d2);
+    if (!s) {
+      ++uncertain;
+      continue;
+    }
+    ++certain;
+    ASSERT_TRUE(precondition) << i;
+    ASSERT_NE(*s, Sign::Zero);
+    ASSERT_EQ(*s, CompareAlongArcRef(x, a, b, d1, d2)) << i;
+  }
+  std::printf("compare_along_arc triage: %d certain, %d uncertain\n", certain, uncertain);
+  EXPECT_GT(certain, 1000);
+  EXPECT_GT(uncertain, 100);
 }
 
 TEST(Stages, TriageIsNeverCertainOnOverflow) {

@@ -111,8 +111,9 @@ Sign Orient(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c);
 Sign PlaneSide(const Vec3& x, const Vec3& n, const Vec3& v);
 
 // CircleSide(x, c, v) = sign(n_c . (v - x)): Orient(x, c.a(), c.b(), v) for an edge circle,
-// PlaneSide(x, c.n(), v) for a plane.
-Sign CircleSide(const Vec3& x, const GreatCircle& c, const Vec3& v);
+// PlaneSide(x, c.n(), v) for a plane. Inline: the clippers call it in their innermost loops, and
+// the dispatch is all it adds to the two predicates.
+inline Sign CircleSide(const Vec3& x, const GreatCircle& c, const Vec3& v);
 
 // ImplicitSide(x, c1, c2, c3) = sign det(n1, n2, n3) = sign((n1 x n2) . n3).
 //
@@ -145,5 +146,9 @@ Sign ImplicitSide(const Vec3& x, const GreatCircle& c1, const GreatCircle& c2,
 // Evaluated as s1 * s2 * ImplicitSide(x, Edge(a, b), d2, d1) with s_i = sign(n_i . A - n_i . B).
 Sign CompareAlongArc(const Vec3& x, const Vec3& a, const Vec3& b, const GreatCircle& d1,
                      const GreatCircle& d2);
+
+inline Sign CircleSide(const Vec3& x, const GreatCircle& c, const Vec3& v) {
+  return c.is_plane() ? PlaneSide(x, c.n(), v) : Orient(x, c.a(), c.b(), v);
+}
 
 }  // namespace nusselt::robust

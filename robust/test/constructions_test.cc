@@ -115,6 +115,39 @@ TEST(Constructions, NearlyCoincidentCirclesFallBackToExact) {
   }
 }
 
+// Circles that differ by subnormal amounts: points on the plane z = 0 (x on it or not) whose zero
+// z coordinates are moved by a few units of 2^-1074 ... 2^-850, at unit scale and at scales
+// 2^121 ... 2^260 where the differences are scaled down first (constructions.h), so two circles'
+// normals differ only in components made of tiny products and their crossing is placed only by
+// those. The cancellation checks send these to the exact fallback: both constructions keep the
+// in-range accuracy (the fuzz campaign's near class draws such offsets).
+TEST(Constructions, CirclesDifferingBySubnormalAmounts) {
+  Rng rng(41);
+  const auto nudge = [&](double v) {
+    return v != 0.0 ? v : std::ldexp(static_cast<double>(rng.Int(-3, 3)), rng.Int(-1074, -850));
+  };
+  double scale = 1.0;
+  const auto flat = [&] { return Vec3(rng.Sym() * scale, rng.Sym() * scale, 0.0); };
+  double worst = 0;
+  for (int i = 0; i < 4000; ++i) {
+    scale = std::ldexp(1.0, (i / 4) % 4 == 0 ? 2 : rng.Int(121, 260));
+    const Vec3 x = i % 2 ? Vec3(rng.Sym() * scale, rng.Sym() * scale, 0.0) : rng.Point() * scale;
+    const auto moved = [&](const Vec3& p) {
+      return Vec3(p.x, p.y, rng.Int(0, 1) ? nudge(p.z) : p.z);
+    };
+    const GreatCircle c1 = GreatCircle::Edge(moved(flat()), moved(flat()));
+    const GreatCircle c2 = i % 5 == 0 ? GreatCircle::Plane(Vec3(nudge(0.0), nudge(0.0), 1.0))
+                                      : GreatCircle::Edge(moved(flat()), moved(flat()));
+    const testing::QVec exact = testing::Cross(testing::NormalQ(x, c1), testing::NormalQ(x, c2));
+    if (exact.x == 0 && exact.y == 0 && exact.z == 0) continue;
+    const double e = DirectionError(ImplicitDirection(x, c1, c2), exact);
+    worst = std::max(worst, e);
+    EXPECT_LT(e, 1e-15) << i;
+    EXPECT_LT(DirectionError(CircleNormal(x, c1), testing::NormalQ(x, c1)), 1e-15) << i;
+  }
+  std::printf("subnormal offsets: worst direction error %.3g\n", worst);
+}
+
 // A circle through two points whose directions from x differ by an ulp or two: its normal is
 // about 2^-106 of the products it is made of, below double-word accuracy, so a double-word
 // evaluation can round it to zero (a fragment vertex with a zero direction). CircleNormal and

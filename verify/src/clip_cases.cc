@@ -396,14 +396,14 @@ Attempt MakeHorizon(Rng& r) {
   return p;
 }
 
-// A polygon with every non-zero coordinate of its vertices moved by up to 3 ulps with
-// probability 1/2; rebuilt (convex) and re-checked by the caller. Zero coordinates stay zero: one
-// ulp of 0 is a subnormal, which belongs to the extreme class X of cases.h (and lies outside the
-// range where robust::ImplicitDirection, hence the measured area, is accurate).
+// A polygon with every coordinate of its vertices moved by up to 3 ulps with probability 1/2;
+// rebuilt (convex) and re-checked by the caller. Zeros move too: one ulp of 0 is the smallest
+// subnormal, so edges on a common line come apart by subnormal amounts, whose crossings
+// robust::ImplicitDirection places exactly (Constructions.CirclesDifferingBySubnormalAmounts).
 std::vector<Vec3> Perturb(Rng& r, std::vector<Vec3> b) {
   for (Vec3& v : b) {
     for (int k = 0; k < 3; ++k) {
-      if (v[k] != 0.0 && r.Chance(1, 2)) v[k] = Ulps(v[k], r.Int(-3, 3));
+      if (r.Chance(1, 2)) v[k] = Ulps(v[k], r.Int(-3, 3));
     }
   }
   return b;

@@ -363,11 +363,18 @@ nlohmann::ordered_json ToJson(const FuzzResult& r) {
     q["disagreements"] = c.disagreements;
     q["nef_sampled"] = c.nef_sampled;
     q["seconds"] = c.seconds;
+    // skipped: cases in which part of a check did not apply (CheckResult::skipped); the class's
+    // figure is the sum over its checks.
+    std::uint64_t skipped = 0;
     nlohmann::ordered_json by = nlohmann::ordered_json::object();
     for (const auto& [k, t] : c.by_check) {
-      by[k] = {
-          {"cases", t.cases}, {"comparisons", t.comparisons}, {"disagreements", t.disagreements}};
+      by[k] = {{"cases", t.cases},
+               {"comparisons", t.comparisons},
+               {"disagreements", t.disagreements},
+               {"skipped", t.skipped}};
+      skipped += t.skipped;
     }
+    q["skipped"] = skipped;
     q["by_check"] = by;
     nlohmann::ordered_json v = nlohmann::ordered_json::object();
     for (const auto& [k, n] : c.variants) v[k] = n;

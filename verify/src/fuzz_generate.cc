@@ -660,10 +660,12 @@ double Ulps(double v, int k) {
   return v;
 }
 
-// Non-zero coordinates moved by up to 3 ulps (zeros stay: one ulp of 0 is a subnormal).
+// Coordinates moved by up to 3 ulps with probability 1/2, zeros included: one ulp of 0 is the
+// smallest subnormal, so faces on a common plane through the origin come apart by subnormal
+// amounts (robust::ImplicitDirection and the references place such crossings exactly).
 Vec3 Perturb(Rng& r, Vec3 p) {
   for (int k = 0; k < 3; ++k) {
-    if (p[k] != 0.0 && r.Chance(1, 2)) p[k] = Ulps(p[k], r.Int(-3, 3));
+    if (r.Chance(1, 2)) p[k] = Ulps(p[k], r.Int(-3, 3));
   }
   return p;
 }

@@ -419,14 +419,18 @@ struct CrossingBound {
 
 // The exact crossing P* of the edge a -> b (strictly opposite sides) and the bound of the
 // derivation above for a crossing point computed from it (q is needed for the eps |q_k| term).
-CrossingBound BoundFor(const RationalVec& N, const Vec3& mag_n, const Vec3& eta, const Vec3& p0,
-                       const Vec3& a, const Vec3& b, const Vec3& q) {
+// N, mag_n and eta are in units scaled by 2^-2s and the differences are scaled by 2^-s here
+// (exactly), so that A, B and their bounds DA, DB, all scaled by 2^-3s, stay finite at every
+// magnitude; tau and t are invariant under this scaling (SplitReference::ComputeBounds).
+CrossingBound BoundFor(const RationalVec& N, const Vec3& mag_n, const Vec3& eta, int s,
+                       const Vec3& p0, const Vec3& a, const Vec3& b, const Vec3& q) {
   const RationalVec P0 = Exact(p0), Aq = Exact(a), Bq = Exact(b);
-  const RationalVec ea = Sub(Aq, P0), eb = Sub(Bq, P0);
+  const Q unit(std::ldexp(1.0, -s));
+  const RationalVec ea = Scale(unit, Sub(Aq, P0)), eb = Scale(unit, Sub(Bq, P0));
   const Q A = Dot(N, ea), B = Dot(N, eb);
   const Q ts = A / (A - B);
   CrossingBound out;
-  out.exact = Add(Aq, Scale(ts, Sub(Bq, Aq)));
+  out.exact = Add(Aq, Scale(ts, Sub(Bq, Aq)));  // unscaled
   const auto delta = [&](const RationalVec& e) {
     double s1 = 0.0, s2 = 0.0;
     for (int k = 0; k < 3; ++k) {
@@ -434,6 +438,7 @@ CrossingBound BoundFor(const RationalVec& N, const Vec3& mag_n, const Vec3& eta,
       s1 += eta[k] * ek;
       s2 += (mag_n[k] + eta[k]) * ek;
     }
+    // 4 kTiny unscaled: the underflow terms of the computation, which scaling only shrinks.
     return s1 + 4.01 * kEps * s2 + 4.0 * kTiny;
   };
   const double da = delta(ea), db = delta(eb);
@@ -475,7 +480,9 @@ struct SplitReference {
   RationalVec P0, U, W, N;
   std::vector<Sign> side;
   std::size_t crossings = 0;
-  Vec3 mag_n, eta;
+  Vec3 mag_n, eta;          // of N scaled by 2^-2 bound_exp (ComputeBounds)
+  RationalVec N_scaled;     // N 2^-2 bound_exp, exact
+  int bound_exp = 0;        // max(0, e) with 2^e above every |coordinate| (see BoundFor)
   double area_scale = 1.0;  // 2^-e with 2^e above every |coordinate| of polygon and plane points
 
   // The input vertex i (crossing = false) or the crossing of edge (i, i + 1) of one side's chain.
@@ -538,15 +545,14 @@ struct SplitReference {
   }
 
   // CircleNormal's accuracy (constructions.h), from the exact normal; and the area scale.
+  //
+  // The bound is formed in units scaled by 2^-bound_exp per coordinate (2^-2 bound_exp for N):
+  // unscaled, N reaches 1e308 at coordinates near 1e154 and the side values A = N . (a - p0) at
+  // coordinates near 1e103, and their overflow made the check vacuous beyond that. Every term of
+  // eta is homogeneous of degree 2 except kTiny (underflow), which is kept unscaled (it only
+  // matters for tiny coordinates, where no scaling takes place).
   void ComputeBounds() {
     const bool accurate = InAccurateRange(p0, p1, p2);
-    for (int k = 0; k < 3; ++k) {
-      const int a = (k + 1) % 3, b = (k + 2) % 3;
-      const double mk = std::fabs(CGAL::to_double(At(U, a) * At(W, b))) +
-                        std::fabs(CGAL::to_double(At(U, b) * At(W, a)));
-      mag_n[k] = std::fabs(CGAL::to_double(At(N, k)));
-      eta[k] = 2.0 * kEps * mag_n[k] + (accurate ? 0x1p-100 : 8.0 * kEps) * mk + kTiny;
-    }
     double mc = 0.0;
     for (const Vec3& v : polygon)
       mc = std::fmax(mc, std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z))));
@@ -555,6 +561,17 @@ struct SplitReference {
     int e = 0;
     if (mc > 0.0) std::frexp(mc, &e);
     area_scale = std::ldexp(1.0, -e);
+    bound_exp = std::max(0, e);
+    const Q unit(std::ldexp(1.0, -bound_exp));
+    const RationalVec us = Scale(unit, U), ws = Scale(unit, W);
+    N_scaled = Cross(us, ws);
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const double mk = std::fabs(CGAL::to_double(At(us, a) * At(ws, b))) +
+                        std::fabs(CGAL::to_double(At(us, b) * At(ws, a)));
+      mag_n[k] = std::fabs(CGAL::to_double(At(N_scaled, k)));
+      eta[k] = 2.0 * kEps * mag_n[k] + (accurate ? 0x1p-100 : 8.0 * kEps) * mk + kTiny;
+    }
   }
 
   // The slots of the chain that keeps side `keep` (+1 front, -1 back), in input order.
@@ -594,7 +611,7 @@ struct SplitReference {
         if (r == 0) *mismatch = at + " is not finite";
         return false;
       }
-      CrossingBound cb = BoundFor(N, mag_n, eta, p0, polygon[s.i], polygon[j], q);
+      CrossingBound cb = BoundFor(N_scaled, mag_n, eta, bound_exp, p0, polygon[s.i], polygon[j], q);
       for (int k = 0; k < 3; ++k) {
         const double err = std::fabs(CGAL::to_double(Q(q[k]) - At(cb.exact, k)));
         const double ratio = cb.beta[k] > 0.0

@@ -18,7 +18,7 @@ set_target_properties(nusselt_localpass PROPERTIES EXPORT_NAME localpass OUTPUT_
 target_include_directories(nusselt_localpass PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(nusselt_localpass PUBLIC nusselt::octree nusselt::scene PRIVATE PNG::PNG)
+target_link_libraries(nusselt_localpass PUBLIC nusselt::scene nusselt::octree PRIVATE PNG::PNG)
 target_compile_features(nusselt_localpass PUBLIC cxx_std_20)
 nusselt_target_options(nusselt_localpass)
 install(TARGETS nusselt_localpass EXPORT nusselt-targets
@@ -27,10 +27,14 @@ install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(nusselt
   app/main.cc
+  app/export_command.cc
+  app/info_command.cc
   app/irradiance_command.cc
+  app/radiosity_command.cc
   app/orient_demo.cc
   app/png_image.cc
-  app/render_command.cc)
+  app/render_command.cc
+  app/scene_args.cc)
 # The demo compares against the naive double predicate, an internal stage of robust/.
 target_link_libraries(nusselt PRIVATE nusselt_localpass nusselt_robust_internal CLI11::CLI11
                                       nlohmann_json::nlohmann_json PNG::PNG)
@@ -78,6 +82,7 @@ if(NUSSELT_BUILD_TESTS)
   add_executable(nusselt_localpass_test
     test/bounded_gather_test.cc
     test/camera_test.cc
+    test/export_cli_test.cc
     test/image_test.cc
     test/irradiance_cli_test.cc
     test/raycast_test.cc

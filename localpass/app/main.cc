@@ -1,13 +1,20 @@
 // localpass/app/main.cc — the `nusselt` command line.
 //
 //   nusselt demo [--out DIR] [--json]   naive vs exact orientation on a near-degenerate grid
-//   nusselt irradiance SCENE --points POINTS.json [--direct] [--fragments] [--cull-backfaces]
-//                      [--allow-non-planar] [--allow-missing-materials] [--planarity-tolerance T]
-//                      [--two-sided] [--emitter MATERIAL=R,G,B]...
+//   nusselt irradiance (SCENE | --builtin NAME) --points POINTS.json [--direct] [--fragments]
+//                      [--cull-backfaces] [scene options]
 //                                       exact irradiance at points (irradiance_command.h)
+//   nusselt info (SCENE | --builtin NAME) [--json] [octree and scene options]
+//                                       octree statistics (info_command.h)
+//   nusselt radiosity (SCENE | --builtin NAME) --out SOLUTION.json [--threads N] [...]
+//                                       the coarse global pass (info_command.h)
+//   nusselt export (SCENE | --builtin NAME) --out DIR [--force] [--name NAME] [scene options]
+//                                       the scene as OBJ + MTL and Mitsuba XML (export_command.h)
 //   nusselt render (SCENE | --builtin NAME) --out PREFIX [...]   render a frame (render_command.h)
 //   nusselt merge PREFIX.tile*                                   join --tile bands
 //   nusselt --version | --help
+// Scene options (scene_args.h): --two-sided, --emitter MATERIAL=R,G,B, --allow-non-planar,
+// --allow-missing-materials, --planarity-tolerance T.
 //
 // Exit status: 0 on success; 1 on an error (bad input, unwritable file: the message names it and
 // its nusselt::ErrorCode) or a failed self-check; CLI11's non-zero codes for unknown or malformed
@@ -18,9 +25,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "export_command.h"
+#include "info_command.h"
 #include "irradiance_command.h"
 #include "orient_demo.h"
+#include "radiosity_command.h"
 #include "render_command.h"
+#include "scene_args.h"
 
 #ifndef NUSSELT_VERSION
 #define NUSSELT_VERSION "unknown"
@@ -48,12 +59,7 @@ int main(int argc, char** argv) {
       "Exact irradiance H (paper eq. 4) at points, by brute force over all faces of a scene; "
       "prints one JSON object {\"points\":[{\"H\":[r,g,b],\"covered\":c,"
       "\"patches_projected\":k,...},...]}");
-  irr_command
-      ->add_option("scene", irr.scene,
-                   "The scene: a Wavefront OBJ file (materials from its MTL files); Mitsuba .xml "
-                   "files and builtin:NAME scenes are recognised but not readable yet")
-      ->required()
-      ->type_name("SCENE");
+  nusselt::app::AddSceneArguments(irr_command, &irr.scene_args);
   irr_command
       ->add_option("--points", irr.points,
                    "JSON array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...] "
@@ -70,32 +76,37 @@ int main(int argc, char** argv) {
   irr_command->add_flag("--cull-backfaces", irr.cull_backfaces,
                         "Drop faces seen from behind instead of letting them occlude (valid for "
                         "closed solids only)");
-  irr_command->add_flag("--allow-non-planar", irr.allow_non_planar,
-                        "Warn about faces beyond the planarity tolerance and split them into "
-                        "triangles, instead of failing");
-  irr_command->add_flag("--allow-missing-materials", irr.allow_missing_materials,
-                        "Warn about missing MTL files and undefined materials (Kd = Ke = 0), "
-                        "instead of failing");
-  irr_command
-      ->add_option("--planarity-tolerance", irr.planarity_tolerance,
-                   "Largest vertex distance from a face's plane, relative to its diameter")
-      ->capture_default_str();
-  irr_command->add_flag("--two-sided", irr.two_sided,
-                        "Make every material two-sided: back sides reflect like the front (and "
-                        "emit nothing) instead of being black");
-  irr_command
-      ->add_option("--emitter", irr.emitters,
-                   "Make material MATERIAL emit R,G,B from its faces' front sides, replacing its "
-                   "Ke (repeatable; applied in order)")
-      ->type_name("MATERIAL=R,G,B")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            nusselt::scene::EmitterOverride e;
-            return nusselt::app::ParseEmitter(text, &e);
-          },
-          "MATERIAL=R,G,B"));
+
+  nusselt::app::ExportCommandOptions exp;
+  CLI::App* export_command = nusselt::app::AddExportCommand(&app, &exp);
+
+  nusselt::app::InfoCommandOptions info;
+  CLI::App* info_command = app.add_subcommand(
+      "info",
+      "Scene, patch and octree statistics (polygons, patches, voxels, leaves, depth, "
+      "emitters)");
+  nusselt::app::AddSceneArgs(info_command, &info.scene);
+  info_command->add_flag("--json", info.json, "Print one JSON object");
+
+  nusselt::app::RadiosityCommandOptions rad;
+  CLI::App* rad_command =
+      app.add_subcommand("radiosity",
+                         "Coarse global pass: RGB radiosity per patch by exact form factors and "
+                         "Gauss-Seidel; writes SOLUTION.json and prints a JSON summary");
+  nusselt::app::AddSceneArgs(rad_command, &rad.scene);
+  rad_command->add_option("--out", rad.out, "The solution file to write")
+      ->required()
+      ->type_name("SOLUTION.json");
+  rad_command->add_option("--threads", rad.threads, "Threads for the form factors (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  rad_command->add_option("--tolerance", rad.tolerance, "Relative residual to stop at")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  rad_command
+      ->add_option("--preview", rad.preview,
+                   "Also write a flat-shaded picture of the patch solution")
+      ->type_name("FILE.png");
 
   nusselt::app::RenderCommandOptions ren;
   CLI::App* ren_command = app.add_subcommand(
@@ -103,10 +114,7 @@ int main(int argc, char** argv) {
       "Render a scene: per pixel the visible point x, its irradiance H(x) from the octree (exact "
       "pass, or error-bounded with --tolerance), B = E + rho H; writes PREFIX.png, .pfm, "
       ".irradiance.pfm, .patches.png, .json (render_command.h)");
-  ren_command->add_option("scene", ren.scene, "The scene: OBJ, Mitsuba XML or builtin:NAME")
-      ->type_name("SCENE");
-  ren_command->add_option("--builtin", ren.builtin, "A built-in scene instead of SCENE")
-      ->type_name("NAME");
+  nusselt::app::AddSceneArguments(ren_command, &ren.scene_args);
   ren_command->add_option("--out", ren.out, "Prefix of the output files (its folder must exist)")
       ->required()
       ->type_name("PREFIX");
@@ -138,9 +146,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   ren_command->add_option("--camera", ren.camera, "Override the scene's camera (fov in degrees)")
       ->type_name("ex,ey,ez,lx,ly,lz,ux,uy,uz,fov");
-  ren_command
-      ->add_option("--tile", ren.tile,
-                   "Render band K of N only, into PREFIX.tileKofN.json (nusselt merge)")
+  ren_command->add_option("--tile", ren.tile,
+                          "Render band K of N only, into PREFIX.tileKofN.json (nusselt merge)")
       ->type_name("K/N");
   ren_command->add_option("--exposure", ren.exposure, "PNG exposure in stops (L = B / pi * 2^EV)")
       ->capture_default_str();
@@ -149,19 +156,6 @@ int main(int argc, char** argv) {
   ren_command->add_option("--max-patch-size", ren.max_patch_size, "Octree: largest patch diagonal");
   ren_command->add_option("--energy-threshold", ren.energy_threshold, "Octree: eq. 6 threshold");
   ren_command->add_option("--max-level", ren.max_level, "Octree: deepest level");
-  ren_command->add_flag("--allow-non-planar", ren.allow_non_planar,
-                        "Warn about non-planar faces and split them, instead of failing");
-  ren_command->add_flag("--allow-missing-materials", ren.allow_missing_materials,
-                        "Warn about missing materials (Kd = Ke = 0), instead of failing");
-  ren_command
-      ->add_option("--planarity-tolerance", ren.planarity_tolerance,
-                   "Largest vertex distance from a face's plane, relative to its diameter")
-      ->capture_default_str();
-  ren_command->add_flag("--two-sided", ren.two_sided, "Make every material two-sided");
-  ren_command->add_option("--emitter", ren.emitters, "Make MATERIAL emit R,G,B (repeatable)")
-      ->type_name("MATERIAL=R,G,B")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   nusselt::app::MergeCommandOptions merge;
   CLI::App* merge_command = app.add_subcommand(
@@ -177,6 +171,9 @@ int main(int argc, char** argv) {
   try {
     if (*demo_command) return nusselt::app::RunOrientDemo(demo);
     if (*irr_command) return nusselt::app::RunIrradiance(irr);
+    if (*info_command) return nusselt::app::RunInfo(info);
+    if (*rad_command) return nusselt::app::RunRadiosity(rad);
+    if (*export_command) return nusselt::app::RunExport(exp);
     if (*ren_command) return nusselt::app::RunRender(ren);
     if (*merge_command) return nusselt::app::RunMerge(merge);
   } catch (const std::exception& e) {

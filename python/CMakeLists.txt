@@ -43,7 +43,7 @@ set(NUSSELT_FUZZ OFF)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. nusselt EXCLUDE_FROM_ALL)
 
 # ---- the module ----
-nanobind_add_module(_core NB_STATIC
+nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/module.cc
   src/errors.cc
   src/predicates.cc

@@ -29,22 +29,31 @@ using Rows = nb::ndarray<const double, nb::shape<-1, 3>, nb::device::cpu>;
 // A read-only view of one Rows argument with its name for messages ("c", "c1.a", "points").
 class RowView {
  public:
+  // A single row gets the row stride 0: it is then row i of the broadcast array for every i,
+  // without a branch in the loop.
   RowView(const Rows& a, const char* name)
-      : data_(a.data()), s0_(a.stride(0)), s1_(a.stride(1)), rows_(a.shape(0)), name_(name) {}
+      : data_(a.data()),
+        s0_(a.shape(0) == 1 ? 0 : a.stride(0)),
+        s1_(a.stride(1)),
+        rows_(a.shape(0)),
+        name_(name) {}
 
   std::size_t rows() const { return rows_; }
   const char* name() const { return name_; }
   // Row i of the broadcast array (row 0 when this argument has a single row).
   Vec3 operator[](std::size_t i) const {
-    const std::size_t r = rows_ == 1 ? 0 : i;
-    const double* p = data_ + static_cast<std::int64_t>(r) * s0_;
+    const double* p = data_ + static_cast<std::int64_t>(i) * s0_;
     return Vec3(p[0], p[s1_], p[2 * s1_]);
   }
   // Throws nusselt::Error kNonFiniteInput naming `function`, the argument and the first row
   // with a NaN or an infinity.
   void CheckFinite(const char* function) const;
+  // The same for broadcast row i only (returns when it is finite).
+  void CheckFiniteRow(const char* function, std::size_t i) const;
 
  private:
+  void ThrowNonFinite(const char* function, std::size_t row, const Vec3& v) const;
+
   const double* data_;
   std::int64_t s0_, s1_;
   std::size_t rows_;
@@ -60,7 +69,7 @@ std::size_t BroadcastRows(const char* function, const std::vector<const RowView*
 template <class T>
 nb::ndarray<nb::numpy, T> NewArray(std::size_t n, std::size_t k = 0) {
   const std::size_t count = k == 0 ? n : n * k;
-  T* data = new T[count == 0 ? 1 : count]();
+  T* data = new T[count == 0 ? 1 : count]();  // zeroed: callers may fill only part on error
   nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<T*>(p); });
   if (k == 0) return nb::ndarray<nb::numpy, T>(data, {n}, owner);
   return nb::ndarray<nb::numpy, T>(data, {n, k}, owner);

@@ -43,15 +43,22 @@ void Raise(const Error& e) {
 
 }  // namespace
 
+void RowView::ThrowNonFinite(const char* function, std::size_t row, const Vec3& v) const {
+  throw Error(ErrorCode::kNonFiniteInput, std::string(function) + ": argument " + name_ + ", row " +
+                                              std::to_string(row) + ": non-finite coordinate " +
+                                              FormatVec(v));
+}
+
 void RowView::CheckFinite(const char* function) const {
   for (std::size_t i = 0; i < rows_; ++i) {
     const Vec3 v = (*this)[i];
-    if (!robust::IsFinite(v)) {
-      throw Error(ErrorCode::kNonFiniteInput, std::string(function) + ": argument " + name_ +
-                                                  ", row " + std::to_string(i) +
-                                                  ": non-finite coordinate " + FormatVec(v));
-    }
+    if (!robust::IsFinite(v)) ThrowNonFinite(function, i, v);
   }
+}
+
+void RowView::CheckFiniteRow(const char* function, std::size_t i) const {
+  const Vec3 v = (*this)[i];
+  if (!robust::IsFinite(v)) ThrowNonFinite(function, rows_ == 1 ? 0 : i, v);
 }
 
 std::size_t BroadcastRows(const char* function, const std::vector<const RowView*>& args) {
@@ -84,7 +91,12 @@ std::string FormatDouble(double v) {
 }
 
 std::string FormatVec(const Vec3& v) {
-  return "(" + FormatDouble(v.x) + ", " + FormatDouble(v.y) + ", " + FormatDouble(v.z) + ")";
+  // One snprintf rather than a chain of operator+ (GCC 12 at -O3 reports a false -Wrestrict on
+  // such chains).
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%s, %s, %s)", FormatDouble(v.x).c_str(),
+                FormatDouble(v.y).c_str(), FormatDouble(v.z).c_str());
+  return buf;
 }
 
 std::string MessageBody(const Error& e) {

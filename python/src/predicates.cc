@@ -1,10 +1,15 @@
 // python/src/predicates.cc — the robust/ predicates over arrays of rows.
 //
-// Each function checks every argument for non-finite coordinates first (the error names the
-// argument and its row), then evaluates the exact C++ predicate row by row with the GIL released
-// and returns the signs as int8 (-1, 0, 1). Which stage decided a row never changes its sign
+// Each function evaluates the exact C++ predicate row by row with the GIL released and returns
+// the signs as int8 (-1, 0, 1). Which stage decided a row never changes its sign
 // (robust/predicates.h). The contracts (meaning, orientation, when zero) are in the docstrings of
 // nusselt/__init__.py, which is what users call.
+//
+// Non-finite input: the predicates themselves reject a NaN or an infinity by throwing
+// kNonFiniteInput (never a wrong sign), so the loop has no finiteness pass of its own; when a
+// row throws, the arguments of that row are searched for the culprit and the error is raised
+// again naming the argument and its row. Every other error (compare_along_arc's precondition) is
+// raised again with the row prepended. Rows before the failing one are not reported.
 #include <vector>
 
 #include "bind.h"
@@ -25,38 +30,37 @@ struct CircleView {
   }
 };
 
-void CheckAll(const char* function, const std::vector<const RowView*>& args) {
-  for (const RowView* a : args) a->CheckFinite(function);
+// out[i] = sign(i) for every broadcast row i of `args`, with the GIL released; errors as in the
+// file comment.
+template <class SignOfRow>
+Signs Run(const char* function, const std::vector<const RowView*>& args, SignOfRow sign) {
+  const std::size_t n = BroadcastRows(function, args);
+  Signs out = NewArray<std::int8_t>(n);
+  std::int8_t* s = out.data();
+  nb::gil_scoped_release release;
+  std::size_t i = 0;
+  try {
+    for (; i < n; ++i) s[i] = static_cast<std::int8_t>(robust::ToInt(sign(i)));
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::kNonFiniteInput) {
+      for (const RowView* a : args) a->CheckFiniteRow(function, i);
+    }
+    throw Error(e.code(),
+                std::string(function) + ": row " + std::to_string(i) + ": " + MessageBody(e));
+  }
+  return out;
 }
 
 Signs Orient(const Rows& x, const Rows& a, const Rows& b, const Rows& c) {
   const RowView vx(x, "x"), va(a, "a"), vb(b, "b"), vc(c, "c");
-  const std::size_t n = BroadcastRows("orient", {&vx, &va, &vb, &vc});
-  Signs out = NewArray<std::int8_t>(n);
-  std::int8_t* s = out.data();
-  {
-    nb::gil_scoped_release release;
-    CheckAll("orient", {&vx, &va, &vb, &vc});
-    for (std::size_t i = 0; i < n; ++i) {
-      s[i] = static_cast<std::int8_t>(robust::ToInt(robust::Orient(vx[i], va[i], vb[i], vc[i])));
-    }
-  }
-  return out;
+  return Run("orient", {&vx, &va, &vb, &vc},
+             [&](std::size_t i) { return robust::Orient(vx[i], va[i], vb[i], vc[i]); });
 }
 
 Signs PlaneSide(const Rows& x, const Rows& nrm, const Rows& v) {
   const RowView vx(x, "x"), vn(nrm, "n"), vv(v, "v");
-  const std::size_t n = BroadcastRows("plane_side", {&vx, &vn, &vv});
-  Signs out = NewArray<std::int8_t>(n);
-  std::int8_t* s = out.data();
-  {
-    nb::gil_scoped_release release;
-    CheckAll("plane_side", {&vx, &vn, &vv});
-    for (std::size_t i = 0; i < n; ++i) {
-      s[i] = static_cast<std::int8_t>(robust::ToInt(robust::PlaneSide(vx[i], vn[i], vv[i])));
-    }
-  }
-  return out;
+  return Run("plane_side", {&vx, &vn, &vv},
+             [&](std::size_t i) { return robust::PlaneSide(vx[i], vn[i], vv[i]); });
 }
 
 Signs ImplicitSide(const Rows& x, const Rows& p1, const Rows& q1, bool plane1, const Rows& p2,
@@ -69,18 +73,8 @@ Signs ImplicitSide(const Rows& x, const Rows& p1, const Rows& q1, bool plane1, c
   if (!plane1) used.push_back(&c1.q);
   if (!plane2) used.push_back(&c2.q);
   if (!plane3) used.push_back(&c3.q);
-  const std::size_t n = BroadcastRows("implicit_side", used);
-  Signs out = NewArray<std::int8_t>(n);
-  std::int8_t* s = out.data();
-  {
-    nb::gil_scoped_release release;
-    for (const RowView* a : used) a->CheckFinite("implicit_side");
-    for (std::size_t i = 0; i < n; ++i) {
-      s[i] =
-          static_cast<std::int8_t>(robust::ToInt(robust::ImplicitSide(vx[i], c1[i], c2[i], c3[i])));
-    }
-  }
-  return out;
+  return Run("implicit_side", used,
+             [&](std::size_t i) { return robust::ImplicitSide(vx[i], c1[i], c2[i], c3[i]); });
 }
 
 Signs CompareAlongArc(const Rows& x, const Rows& a, const Rows& b, const Rows& p1, const Rows& q1,
@@ -91,24 +85,9 @@ Signs CompareAlongArc(const Rows& x, const Rows& a, const Rows& b, const Rows& p
   std::vector<const RowView*> used = {&vx, &va, &vb, &d1.p, &d2.p};
   if (!plane1) used.push_back(&d1.q);
   if (!plane2) used.push_back(&d2.q);
-  const std::size_t n = BroadcastRows("compare_along_arc", used);
-  Signs out = NewArray<std::int8_t>(n);
-  std::int8_t* s = out.data();
-  {
-    nb::gil_scoped_release release;
-    for (const RowView* r : used) r->CheckFinite("compare_along_arc");
-    for (std::size_t i = 0; i < n; ++i) {
-      try {
-        s[i] = static_cast<std::int8_t>(
-            robust::ToInt(robust::CompareAlongArc(vx[i], va[i], vb[i], d1[i], d2[i])));
-      } catch (const Error& e) {
-        // The precondition is per row: name the row.
-        throw Error(e.code(),
-                    "compare_along_arc: row " + std::to_string(i) + ": " + MessageBody(e));
-      }
-    }
-  }
-  return out;
+  return Run("compare_along_arc", used, [&](std::size_t i) {
+    return robust::CompareAlongArc(vx[i], va[i], vb[i], d1[i], d2[i]);
+  });
 }
 
 }  // namespace

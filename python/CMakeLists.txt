@@ -2,13 +2,14 @@
 #
 # The repository root is added as a subdirectory (EXCLUDE_FROM_ALL: only what the module needs is
 # built; tests, verify/ and bench/ off), so the module links the same static libraries
-# nusselt::robust, ::hemisphere and ::scene as every other user. At run time the module needs
+# nusselt::robust, ::hemisphere, ::scene and ::octree as every other user. At run time the module needs
 # Debian's GMP (libgmp.so) and the C++ runtime only:
 #   - the nusselt libraries are static archives (position-independent code);
 #   - Debian ships tinyobjloader as a shared library only, so this build compiles its
 #     implementation from Debian's header (src/tinyobjloader.cc) into a static archive and
 #     defines the imported targets the scene/ build asks for as aliases of it (the package's
-#     export file then sees them defined and adds nothing).
+#     export file then sees them defined and adds nothing);
+#   - pugixml is linked from Debian's static archive (pugixml::static).
 #
 # NUSSELT_PYTHON_TEST_HELPER=ON also builds clip_areas (tests/clip_areas.cc, not installed): the
 # C++ API's areas for the pytest comparison (scripts/test.sh turns it on).
@@ -30,6 +31,10 @@ set_target_properties(nusselt_py_tinyobjloader_double PROPERTIES POSITION_INDEPE
 add_library(nusselt_py_tinyobjloader_float INTERFACE)
 add_library(tinyobjloader::tinyobjloader_double ALIAS nusselt_py_tinyobjloader_double)
 add_library(tinyobjloader::tinyobjloader ALIAS nusselt_py_tinyobjloader_float)
+# pugixml (the Mitsuba reader): Debian ships a static archive too; point the target scene/
+# links at it. Found here first, so scene/'s find_package sees the targets defined.
+find_package(pugixml CONFIG REQUIRED)
+set_target_properties(pugixml::pugixml PROPERTIES INTERFACE_LINK_LIBRARIES pugixml::static)
 # The repository's install(EXPORT) lists nusselt_scene, which now links this archive, so it must
 # be in that export set too; its component is not one the wheel installs.
 install(TARGETS nusselt_py_tinyobjloader_double EXPORT nusselt-targets
@@ -49,7 +54,7 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/predicates.cc
   src/region.cc
   src/scene.cc)
-target_link_libraries(_core PRIVATE nusselt::scene)
+target_link_libraries(_core PRIVATE nusselt::octree nusselt::scene)
 # Our warning set applies to our sources; nanobind's headers are treated as system headers.
 set_target_properties(nanobind-static PROPERTIES SYSTEM ON)
 nusselt_target_options(_core)

@@ -19,12 +19,13 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._core import Error, FileError, InputError, Region
+from ._core import Error, FileError, GlobalSolution, InputError, Region
 
 __all__ = [
     "Edge",
     "Error",
     "FileError",
+    "GlobalSolution",
     "InputError",
     "Irradiance",
     "Plane",
@@ -276,6 +277,7 @@ class Scene:
         direct: bool = True,
         *,
         radiosity: Optional[ArrayLike] = None,
+        solution: Optional[GlobalSolution] = None,
         cull_backfaces: bool = False,
         threads: int = 1,
     ) -> Irradiance:
@@ -285,11 +287,14 @@ class Scene:
         rounded (hemisphere/form_factor.h states their accuracy).
 
         points, normals: (3,) or (N, 3), broadcast like numpy; normals need not be unit length.
-        direct=True: each face sends its emission from its front (direct lighting). With
-        radiosity= (an (F, 3) array of front radiosities, or (F, 2, 3) front and back) the faces
-        send those instead; direct=False without radiosity= raises InputError (the global pass
-        that would compute them is not in nusselt yet). cull_backfaces drops faces seen from
-        behind (valid for closed solids only). threads: query threads (>= 1).
+        Which radiosities the faces send:
+          - direct=True (default): each face its emission from its front (direct lighting);
+          - radiosity=: an (F, 3) array of front radiosities, or (F, 2, 3) front and back;
+          - direct=False: the global pass, gathered exactly over its octree (octree/gather.h):
+            solution= (from Scene.solve), or without it the default solution (Scene.solve()
+            with its defaults, solved on first use with `threads` threads and kept).
+        cull_backfaces drops faces seen from behind (valid for closed solids only; not with the
+        global pass). threads: query threads (>= 1).
 
         x sees a face's front when strictly on the side its normal points to; a face whose plane
         contains x is skipped; coplanar overlapping faces: the earlier one is in front.
@@ -303,9 +308,38 @@ class Scene:
         if radiosity is not None:
             r = np.asarray(radiosity, dtype=np.float64)
         h, covered, projected, full = self._scene._irradiance(
-            p, n, direct, r, cull_backfaces, int(threads)
+            p, n, direct, r, solution, cull_backfaces, int(threads)
         )
         return Irradiance(h, covered, projected, full)
+
+    def solve(
+        self,
+        *,
+        max_patch_size: float = 1.0,
+        energy_threshold: float = 20.0,
+        max_level: int = 8,
+        threads: int = 1,
+        tolerance: float = 1e-9,
+        max_iterations: int = 1000,
+    ) -> GlobalSolution:
+        """The coarse global pass (octree/octree.h, octree/radiosity.h): the faces cut into
+        patches of diagonal <= max_patch_size on one dyadic lattice, the energy octree built on
+        the emission (eq. 5, 6: a voxel is split while |B| * diagonal >= energy_threshold and its
+        level < max_level), the radiosity B_i = E_i + rho_i sum_j F_ij B_j (paper eq. 1; F_ij
+        from patch i's centre, an exact gather) solved by Gauss-Seidel to the relative residual
+        `tolerance` or max_iterations sweeps, and the octree rebuilt on the solution.
+
+        Returns a GlobalSolution for irradiance(direct=False, solution=...). Raises InputError
+        for bad parameters (naming them) and for a scene without an emitter.
+        """
+        return self._scene._solve(
+            float(max_patch_size),
+            float(energy_threshold),
+            int(max_level),
+            int(threads),
+            float(tolerance),
+            int(max_iterations),
+        )
 
     def __repr__(self) -> str:
         return f"Scene({self.source!r}, {self.face_count} faces, {self.emitter_count} emitters)"
@@ -320,9 +354,9 @@ def load(
     two_sided: bool = False,
     emitters: Optional[dict] = None,
 ) -> Scene:
-    """Reads a scene with scene::LoadScene: "builtin:NAME", or a file whose extension (any case)
-    is .obj (Wavefront OBJ + MTL) or .xml (Mitsuba scene XML), whichever readers the C++ library
-    has (load.h says which). Every face is validated by the same rules in every format.
+    """Reads a scene with scene::LoadScene: "builtin:NAME" (e.g. "builtin:living-room"), or a
+    file whose extension (any case) is .obj (Wavefront OBJ + MTL) or .xml (Mitsuba 0.6 or 3.x
+    scene XML). Every face is validated by the same rules in every format.
 
     planarity_tolerance: largest distance of a face's vertices from its plane relative to its
     diameter accepted as planar (faces within it are split into exactly planar triangles).

@@ -1,10 +1,15 @@
-// python/src/scene.cc — nusselt.Scene: scene::LoadScene and the exact brute-force irradiance of
-// scene::ExactScene (exact_scene.h) over arrays of points and normals.
+// python/src/scene.cc — nusselt.Scene: scene::LoadScene, the exact brute-force irradiance of
+// scene::ExactScene (exact_scene.h) over arrays of points and normals, and the global pass
+// (octree/radiosity.h) with the exact gather over its octree (octree/gather.h).
 //
 // A Scene holds the scene::Scene read by LoadScene (every format LoadScene knows: OBJ/MTL today,
 // Mitsuba XML and builtin:NAME as their readers land) and, built on first use and kept, the
 // ExactScene of its direct lighting (DirectRadiosity: each face sends its emission from its
 // front). irradiance() with explicit radiosities builds a fresh ExactScene for that call.
+// Global illumination: solve() runs the coarse global pass (Octree::Build on the emission,
+// SolveRadiosity, Rebuilt on the solution) and returns a GlobalSolution holding the lit octree;
+// irradiance(direct=False) gathers over it exactly (octree::Gather, eq. 4 with the solved
+// radiosities), with the solution given or, without one, the default one (solved once, kept).
 // Queries run with the GIL released, on `threads` threads (ExactScene is immutable and
 // Irradiance thread-safe).
 #include <nanobind/stl/optional.h>
@@ -23,6 +28,9 @@
 #include <vector>
 
 #include "bind.h"
+#include "nusselt/octree/gather.h"
+#include "nusselt/octree/octree.h"
+#include "nusselt/octree/radiosity.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/load.h"
 
@@ -31,6 +39,7 @@ namespace {
 
 using namespace nb::literals;
 namespace sc = nusselt::scene;
+namespace oc = nusselt::octree;
 
 using F64 = nb::ndarray<nb::numpy, double>;
 using I64 = nb::ndarray<nb::numpy, std::int64_t>;
@@ -38,10 +47,53 @@ using Bools = nb::ndarray<nb::numpy, bool>;
 // Radiosity per face: (F, 3) front only, or (F, 2, 3) front and back.
 using RadiosityArray = nb::ndarray<const double, nb::device::cpu>;
 
+// The global pass on a scene: the octree rebuilt on the solved radiosities, and the solve's
+// figures.
+struct PySolution {
+  std::shared_ptr<const oc::Octree> lit;
+  oc::OctreeParams params;
+  std::size_t patches_built = 0;  // patches of the octree built on emission (the unknowns' owners)
+  int iterations = 0;
+  double residual = 0.0;
+  bool converged = false;
+  double max_row_sum_error = 0.0;
+  std::size_t form_factor_entries = 0;
+  double seconds_form_factors = 0.0, seconds_solve = 0.0;
+};
+
+PySolution Solve(const sc::Scene& scene, const oc::OctreeParams& params,
+                 const oc::RadiosityOptions& options) {
+  const oc::Octree built = oc::Octree::Build(scene, params);
+  const oc::RadiositySolution s = oc::SolveRadiosity(built, options);
+  PySolution out;
+  out.lit = std::make_shared<const oc::Octree>(built.Rebuilt(s.radiosity));
+  out.params = params;
+  out.patches_built = built.patches().size();
+  out.iterations = s.iterations;
+  out.residual = s.residual;
+  out.converged = s.converged;
+  out.max_row_sum_error = s.max_row_sum_error;
+  out.form_factor_entries = s.form_factor_entries;
+  out.seconds_form_factors = s.seconds_form_factors;
+  out.seconds_solve = s.seconds_solve;
+  return out;
+}
+
 struct PyScene {
   sc::Scene scene;
   std::once_flag direct_once;
   std::unique_ptr<sc::ExactScene> direct;
+  std::once_flag global_once;
+  std::unique_ptr<PySolution> global;  // the default solution (solve() with its defaults)
+
+  const PySolution& DefaultSolution(int threads) {
+    std::call_once(global_once, [&] {
+      oc::RadiosityOptions options;
+      options.threads = threads;
+      global = std::make_unique<PySolution>(Solve(scene, oc::OctreeParams{}, options));
+    });
+    return *global;
+  }
 
   const sc::ExactScene& Direct() {
     // call_once: one build even when two threads ask (the GIL is released while building).
@@ -92,11 +144,18 @@ std::vector<sc::SideRadiosity> ReadRadiosity(const RadiosityArray& r, std::size_
 // (N,)).
 std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, const Rows& normals,
                                             bool direct, std::optional<RadiosityArray> radiosity,
-                                            bool cull_backfaces, int threads) {
-  if (!direct && !radiosity) {
+                                            const PySolution* solution, bool cull_backfaces,
+                                            int threads) {
+  if (solution != nullptr && (direct || radiosity)) {
+    throw Error(
+        ErrorCode::kBadOption,
+        "irradiance: solution= is the global pass: it needs direct=False and no radiosity=");
+  }
+  const bool global = !direct && !radiosity;
+  if (global && cull_backfaces) {
     throw Error(ErrorCode::kBadOption,
-                "irradiance: direct=False needs the global pass (radiosities of every face), "
-                "which nusselt does not have yet; pass the radiosities as radiosity=");
+                "irradiance: cull_backfaces applies to direct lighting and radiosity= only "
+                "(the gather over the octree sees both sides)");
   }
   if (threads < 1) {
     throw Error(ErrorCode::kBadOption,
@@ -126,8 +185,16 @@ std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, c
       }
     }
     std::unique_ptr<sc::ExactScene> own;
-    if (radiosity) own = std::make_unique<sc::ExactScene>(self.scene, b);
-    const sc::ExactScene& es = own ? *own : self.Direct();
+    const sc::ExactScene* es = nullptr;
+    const oc::Octree* lit = nullptr;
+    if (global) {
+      lit = (solution != nullptr ? *solution : self.DefaultSolution(threads)).lit.get();
+    } else if (radiosity) {
+      own = std::make_unique<sc::ExactScene>(self.scene, b);
+      es = own.get();
+    } else {
+      es = &self.Direct();
+    }
     sc::IrradianceOptions options;
     options.cull_backfaces = cull_backfaces;
 
@@ -137,13 +204,19 @@ std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, c
     auto work = [&](std::size_t begin, std::size_t end) {
       try {
         for (std::size_t i = begin; i < end; ++i) {
-          const sc::PointIrradiance r = sc::Irradiance(es, vp[i], vn[i], options);
-          ph[3 * i] = r.H.x;
-          ph[3 * i + 1] = r.H.y;
-          ph[3 * i + 2] = r.H.z;
-          pc[i] = r.covered;
-          pp[i] = static_cast<std::int64_t>(r.patches_projected);
-          pf[i] = r.fully_covered;
+          auto store = [&](const auto& r) {
+            ph[3 * i] = r.H.x;
+            ph[3 * i + 1] = r.H.y;
+            ph[3 * i + 2] = r.H.z;
+            pc[i] = r.covered;
+            pp[i] = static_cast<std::int64_t>(r.patches_projected);
+            pf[i] = r.fully_covered;
+          };
+          if (lit != nullptr) {
+            store(oc::Gather(*lit, vp[i], vn[i]));
+          } else {
+            store(sc::Irradiance(*es, vp[i], vn[i], options));
+          }
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
@@ -191,6 +264,60 @@ std::unique_ptr<PyScene> Load(
 }  // namespace
 
 void RegisterScene(nb::module_& m) {
+  nb::class_<PySolution>(m, "GlobalSolution",
+                         "The coarse global pass of a scene (octree/radiosity.h): patches and "
+                         "the energy octree (eq. 5, 6), the radiosity B_i = E_i + rho_i sum_j "
+                         "F_ij B_j solved by Gauss-Seidel, and the octree rebuilt on it. Pass it "
+                         "to Scene.irradiance(direct=False, solution=...).")
+      .def_prop_ro(
+          "patches", [](const PySolution& s) { return s.lit->patches().size(); },
+          "Patches of the lit octree (rebuilt on the solution).")
+      .def_prop_ro(
+          "patches_solved", [](const PySolution& s) { return s.patches_built; },
+          "Patches the radiosity was solved on (the octree built on emission).")
+      .def_prop_ro(
+          "leaves", [](const PySolution& s) { return s.lit->leaf_count(); },
+          "Leaf voxels of the lit octree.")
+      .def_prop_ro(
+          "depth", [](const PySolution& s) { return s.lit->depth(); },
+          "Deepest voxel level of the lit octree (root 0).")
+      .def_prop_ro(
+          "iterations", [](const PySolution& s) { return s.iterations; },
+          "Gauss-Seidel sweeps done.")
+      .def_prop_ro(
+          "residual", [](const PySolution& s) { return s.residual; },
+          "Relative residual after the last sweep.")
+      .def_prop_ro(
+          "converged", [](const PySolution& s) { return s.converged; },
+          "The residual reached the tolerance within max_iterations.")
+      .def_prop_ro(
+          "max_row_sum_error", [](const PySolution& s) { return s.max_row_sum_error; },
+          "max_i |sum_j F_ij - 1| (meaningful in closed scenes only).")
+      .def_prop_ro(
+          "form_factor_entries", [](const PySolution& s) { return s.form_factor_entries; },
+          "Non-zero form factors F_ij.")
+      .def_prop_ro(
+          "seconds",
+          [](const PySolution& s) {
+            return std::make_pair(s.seconds_form_factors, s.seconds_solve);
+          },
+          "(form factors, solve) wall times in seconds.")
+      .def(
+          "patch_radiosity",
+          [](const PySolution& s) {
+            const auto& p = s.lit->patches();
+            nb::ndarray<nb::numpy, double> out = NewArray<double>(p.size(), 6);
+            for (std::size_t i = 0; i < p.size(); ++i) {
+              const Vec3 f = p[i].radiosity.front, b = p[i].radiosity.back;
+              double* r = out.data() + 6 * i;
+              for (int c = 0; c < 3; ++c) {
+                r[c] = f[c];
+                r[3 + c] = b[c];
+              }
+            }
+            return out;
+          },
+          "(P, 6): front RGB and back RGB radiosity of every patch of the lit octree.");
   nb::class_<PyScene>(m, "Scene",
                       "A scene read by nusselt.load (scene/scene.h): planar faces, "
                       "counter-clockwise seen from the front, with materials (diffuse "
@@ -243,8 +370,26 @@ void RegisterScene(nb::module_& m) {
             return out;
           },
           "The emission E of every face's front side, (F, 3) (W m^-2; 0 without a material).")
+      .def(
+          "_solve",
+          [](PyScene& self, double max_patch_size, double energy_threshold, int max_level,
+             int threads, double tolerance, int max_iterations) {
+            oc::OctreeParams params;
+            params.max_patch_size = max_patch_size;
+            params.energy_threshold = energy_threshold;
+            params.max_level = max_level;
+            oc::RadiosityOptions options;
+            options.threads = threads;
+            options.tolerance = tolerance;
+            options.max_iterations = max_iterations;
+            nb::gil_scoped_release release;
+            return Solve(self.scene, params, options);
+          },
+          "max_patch_size"_a, "energy_threshold"_a, "max_level"_a, "threads"_a, "tolerance"_a,
+          "max_iterations"_a, "The global pass; see nusselt.Scene.solve.")
       .def("_irradiance", &Irradiance, "points"_a, "normals"_a, "direct"_a = true,
-           "radiosity"_a = nb::none(), "cull_backfaces"_a = false, "threads"_a = 1,
+           "radiosity"_a = nb::none(), "solution"_a = nb::none(), "cull_backfaces"_a = false,
+           "threads"_a = 1,
            "Exact irradiance rows (H, covered, patches_projected, fully_covered); see "
            "nusselt.Scene.irradiance.");
   m.def("_load", &Load, "source"_a, "planarity_tolerance"_a, "allow_non_planar"_a,

@@ -129,9 +129,76 @@ def test_scene_errors(tmp_path):
         scene.irradiance([0, 0, 0], [0, 0, 0])
     with pytest.raises(ValueError, match=r"argument normals has shape \(2,\)"):
         scene.irradiance([0, 0, 0], [0, 0])
-    with pytest.raises(ValueError, match="global pass"):
-        scene.irradiance([0, 0, 0], [0, 0, 1], direct=False)
     with pytest.raises(ValueError, match="radiosity has 2 rows"):
         scene.irradiance([0, 0, 0], [0, 0, 1], radiosity=np.ones((2, 3)))
     with pytest.raises(ValueError, match="threads"):
         scene.irradiance([0, 0, 0], [0, 0, 1], threads=0)
+
+
+def test_global_pass_in_a_closed_box(tmp_path):
+    scene = nusselt.load(write_box(tmp_path))
+    sol = scene.solve(max_patch_size=0.5, threads=2)
+    assert isinstance(sol, nusselt.GlobalSolution)
+    assert sol.converged and sol.iterations >= 1 and sol.residual <= 1e-9
+    assert sol.patches >= sol.patches_solved >= scene.face_count and sol.leaves >= 1
+    B = sol.patch_radiosity()
+    assert B.shape == (sol.patches, 6)
+    # B = E + rho sum F B with rho = 0.5, E <= 1 and row sums <= 1 (up to the rows' error):
+    # 0 <= B <= E_max / (1 - rho) = 2; the emitter's front sends at least its E.
+    assert (B >= 0).all() and (B <= 2 * (1 + sol.max_row_sum_error) + 1e-12).all()
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(0.1, 0.9, (10, 3))
+    nrm = rng.normal(size=(10, 3))
+    direct = scene.irradiance(pts, nrm)
+    full = scene.irradiance(pts, nrm, direct=False, solution=sol)
+    np.testing.assert_allclose(full.covered, 1.0, atol=1e-12)  # the gather sees the closed box
+    assert full.fully_covered.all()
+    # Reflected light only adds: direct <= global <= 2 (the bound on B above).
+    assert (full.H >= direct.H - 1e-12).all() and (full.H > direct.H + 1e-3).any()
+    assert (full.H <= 2 * (1 + sol.max_row_sum_error) + 1e-12).all()
+    # Without solution= the default solution is solved once and kept.
+    default = scene.irradiance(pts[:2], nrm[:2], direct=False)
+    assert default.H.shape == (2, 3) and (default.H >= direct.H[:2] - 1e-12).all()
+
+
+def test_global_pass_errors(tmp_path):
+    dark = tmp_path / "dark.obj"
+    dark.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(nusselt.InputError, match="emitter"):
+        nusselt.load(dark, allow_missing_materials=True).solve()
+    scene = nusselt.load(write_box(tmp_path))
+    with pytest.raises(nusselt.InputError, match="bad-option: .*max_patch_size|bad-option: .*patch"):
+        scene.solve(max_patch_size=-1.0)
+    with pytest.raises(nusselt.InputError, match="bad-option"):
+        scene.solve(max_level=99)
+    sol = scene.solve(max_patch_size=1.0)
+    with pytest.raises(nusselt.InputError, match="solution= is the global pass"):
+        scene.irradiance([0.5, 0.5, 0.5], [0, 0, 1], solution=sol)
+    with pytest.raises(nusselt.InputError, match="cull_backfaces"):
+        scene.irradiance([0.5, 0.5, 0.5], [0, 0, 1], direct=False, solution=sol, cull_backfaces=True)
+
+
+def test_every_format_load_scene_knows():
+    # The built-in scene and Mitsuba XML come through scene::LoadScene like OBJ.
+    room = nusselt.load("builtin:living-room")
+    assert room.source == "builtin:living-room" and room.face_count > 100 and room.emitter_count > 0
+    assert room.face(0).shape[1] == 3
+
+
+def test_mitsuba_xml(tmp_path):
+    write_square_emitter(tmp_path)
+    (tmp_path / "scene.xml").write_text(
+        '<scene version="0.6.0">\n'
+        '  <shape type="obj"><string name="filename" value="light.obj"/>\n'
+        '    <bsdf type="diffuse"><rgb name="reflectance" value="0 0 0"/></bsdf>\n'
+        '    <emitter type="area"><rgb name="radiance" value="1 1 1"/></emitter>\n'
+        "  </shape>\n</scene>\n"
+    )
+    scene = nusselt.load(tmp_path / "scene.xml")
+    assert scene.face_count == 1 and scene.emitter_count == 1
+    # Mitsuba's area emitter gives radiance L; the emitted radiosity is E = pi L.
+    r = scene.irradiance([0, 0, 0], [0, 0, 1])
+    assert abs(r.H[0, 0] - math.pi * 4 * corner_rectangle_ff(0.5, 0.5, 1.0)) < 1e-12
+    (tmp_path / "broken.xml").write_text("<scene><shape type='obj'>\n")
+    with pytest.raises(nusselt.FileError, match=r"broken\.xml"):
+        nusselt.load(tmp_path / "broken.xml")

@@ -19,7 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._core import Error, FileError, GlobalSolution, InputError, Region
+from ._core import GlobalSolution, Region
 
 __all__ = [
     "Edge",
@@ -40,8 +40,35 @@ __all__ = [
 
 __version__ = "0.1.0"
 
+class Error(Exception):
+    """Base of the exceptions nusselt raises: a nusselt::Error of the C++ library, with its
+    message unchanged ("code: what was wrong"). `code` is the C++ code name: non-finite-input,
+    precondition, degenerate-input, bad-file or bad-option."""
+
+    code: str = ""
+
+
+class InputError(Error, ValueError):
+    """Bad arguments (a ValueError): non-finite coordinates, a violated precondition, degenerate
+    input, wrong shapes, a bad option. The message names the argument and, for arrays, the row."""
+
+
+class FileError(Error, OSError):
+    """A missing, unreadable or malformed file (an OSError); the message names the file and,
+    where known, the line ("bad-file: FILE:LINE: reason")."""
+
+
+_core._set_exception_types(InputError, FileError)
+
 ArrayLike = npt.ArrayLike
 Signs = Union[np.int8, npt.NDArray[np.int8]]
+
+
+def _input_error(code: str, message: str) -> InputError:
+    """An InputError in the C++ form "code: message" (checks made here, before the C++)."""
+    e = InputError(f"{code}: {message}")
+    e.code = code
+    return e
 
 
 def _rows(function: str, name: str, value: ArrayLike) -> Tuple[np.ndarray, bool]:
@@ -52,8 +79,8 @@ def _rows(function: str, name: str, value: ArrayLike) -> Tuple[np.ndarray, bool]
         return a.reshape(1, 3), False
     if a.ndim == 2 and a.shape[1] == 3:
         return a, True
-    raise InputError(
-        f"precondition: {function}: argument {name} has shape {a.shape}, expected (3,) or (N, 3)"
+    raise _input_error(
+        "precondition", f"{function}: argument {name} has shape {a.shape}, expected (3,) or (N, 3)"
     )
 
 
@@ -70,9 +97,10 @@ def _broadcast(function: str, args: Sequence[Tuple[str, ArrayLike]]) -> Tuple[li
             if rows is None:
                 rows = (name, a.shape[0])
             elif a.shape[0] != rows[1]:
-                raise InputError(
-                    f"precondition: {function}: arguments {rows[0]} ({rows[1]} rows) and "
-                    f"{name} ({a.shape[0]} rows) do not broadcast"
+                raise _input_error(
+                    "precondition",
+                    f"{function}: arguments {rows[0]} ({rows[1]} rows) and "
+                    f"{name} ({a.shape[0]} rows) do not broadcast",
                 )
         out.append(a)
     return out, any_rows
@@ -124,9 +152,10 @@ def _circle(function: str, name: str, c: Circle) -> list:
         return [(f"{name}.a", c.a), (f"{name}.b", c.b)], False
     if isinstance(c, tuple) and len(c) == 2:
         return [(f"{name}.a", c[0]), (f"{name}.b", c[1])], False
-    raise InputError(
-        f"precondition: {function}: argument {name} must be nusselt.Edge(a, b), nusselt.Plane(n) "
-        f"or a pair (a, b), not {type(c).__name__}"
+    raise _input_error(
+        "precondition",
+        f"{function}: argument {name} must be nusselt.Edge(a, b), nusselt.Plane(n) "
+        f"or a pair (a, b), not {type(c).__name__}",
     )
 
 

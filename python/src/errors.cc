@@ -1,40 +1,35 @@
 // python/src/errors.cc — nusselt::Error becomes a Python exception, and the shared helpers of
 // bind.h.
 //
-// The exception classes (module attributes, re-exported by the package):
-//   nusselt.Error(Exception)              base of everything nusselt raises; .code is the C++
-//                                         code name ("non-finite-input", "bad-file", ...);
-//   nusselt.InputError(Error, ValueError) bad arguments: non-finite input, a violated
-//                                         precondition, degenerate input, a bad option;
-//   nusselt.FileError(Error, OSError)     a missing, unreadable or malformed file (kBadFile).
-// The message is the C++ message unchanged ("bad-file: PATH:LINE: reason"). Any other C++
-// exception is left to nanobind's own translation (std::bad_alloc -> MemoryError, others ->
-// RuntimeError), so nothing crashes the interpreter.
+// The exception classes are defined in Python (nusselt/__init__.py: Error, InputError(Error,
+// ValueError), FileError(Error, OSError)) and handed to the module by _set_exception_types when
+// the package is imported; kBadFile raises FileError, every other code InputError, with the C++
+// message unchanged ("bad-file: PATH:LINE: reason") and .code the code name ("bad-file").
+// Before that (the module imported on its own, e.g. by stubgen) the builtin ValueError and
+// OSError are raised. Any other C++ exception is left to nanobind's own translation
+// (std::bad_alloc -> MemoryError, others -> RuntimeError), so nothing crashes the interpreter.
 #include <cmath>
 #include <cstdio>
 
 #include "bind.h"
 
+using namespace nanobind::literals;
+
 namespace nusselt::python {
 namespace {
 
-PyObject* g_error = nullptr;
-PyObject* g_input_error = nullptr;
+PyObject* g_input_error = nullptr;  // owned references, kept for the process's lifetime
 PyObject* g_file_error = nullptr;
 
-PyObject* NewException(const char* name, const char* doc, PyObject* bases) {
-  PyObject* type = PyErr_NewExceptionWithDoc(name, doc, bases, nullptr);
-  if (type == nullptr) throw nb::python_error();
-  return type;
-}
-
 void Raise(const Error& e) {
-  PyObject* type = e.code() == ErrorCode::kBadFile ? g_file_error : g_input_error;
+  PyObject* type = e.code() == ErrorCode::kBadFile
+                       ? (g_file_error != nullptr ? g_file_error : PyExc_OSError)
+                       : (g_input_error != nullptr ? g_input_error : PyExc_ValueError);
   PyObject* value = PyObject_CallFunction(type, "s", e.what());
   if (value == nullptr) return;  // the call set its own exception
   PyObject* code = PyUnicode_FromString(ErrorCodeName(e.code()));
   if (code != nullptr) {
-    PyObject_SetAttrString(value, "code", code);
+    if (PyObject_SetAttrString(value, "code", code) != 0) PyErr_Clear();
     Py_DECREF(code);
   }
   PyErr_SetObject(type, value);
@@ -106,26 +101,19 @@ std::string MessageBody(const Error& e) {
 }
 
 void RegisterErrors(nb::module_& m) {
-  g_error = NewException("nusselt.Error",
-                         "Base of the exceptions nusselt raises: a nusselt::Error of the C++ "
-                         "library. `code` is its code name (non-finite-input, precondition, "
-                         "degenerate-input, bad-file, bad-option); the message is the C++ one.",
-                         PyExc_Exception);
-  PyObject* input_bases = PyTuple_Pack(2, g_error, PyExc_ValueError);
-  g_input_error = NewException("nusselt.InputError",
-                               "Bad arguments (a ValueError): non-finite coordinates, a "
-                               "violated precondition, degenerate input, a bad option.",
-                               input_bases);
-  Py_DECREF(input_bases);
-  PyObject* file_bases = PyTuple_Pack(2, g_error, PyExc_OSError);
-  g_file_error = NewException("nusselt.FileError",
-                              "A missing, unreadable or malformed file (an OSError); the message "
-                              "names the file and, where known, the line.",
-                              file_bases);
-  Py_DECREF(file_bases);
-  m.attr("Error") = nb::borrow(g_error);
-  m.attr("InputError") = nb::borrow(g_input_error);
-  m.attr("FileError") = nb::borrow(g_file_error);
+  m.def(
+      "_set_exception_types",
+      [](nb::handle input_error, nb::handle file_error) {
+        if (!PyType_Check(input_error.ptr()) || !PyType_Check(file_error.ptr())) {
+          throw nb::type_error("_set_exception_types: expected two exception classes");
+        }
+        Py_XDECREF(g_input_error);
+        Py_XDECREF(g_file_error);
+        g_input_error = nb::borrow(input_error).release().ptr();
+        g_file_error = nb::borrow(file_error).release().ptr();
+      },
+      "input_error"_a, "file_error"_a,
+      "The classes nusselt::Error becomes (called by the package nusselt on import).");
 
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {

@@ -79,3 +79,17 @@ def test_core_functions_are_safe_when_called_directly():
     # float32 rows are converted (exactly) to float64.
     a32 = P[1].astype(np.float32)
     assert (_core.orient(P[0], a32, P[2], P[3]) == _core.orient(P[0], a32.astype(np.float64), P[2], P[3])).all()
+
+
+def test_exception_classes_and_codes(tmp_path):
+    x, a, b, c = P
+    with pytest.raises(nusselt.InputError) as e:
+        nusselt.orient(x, [1, 0], b, c)  # checked in Python
+    assert e.value.code == "precondition" and str(e.value).startswith("precondition: ")
+    with pytest.raises(nusselt.InputError) as e:
+        nusselt.Region([[[1, 0, 1], [0, 1, 1]]])  # checked in C++
+    assert e.value.code == "degenerate-input"
+    with pytest.raises(nusselt.FileError) as e:
+        nusselt.load(tmp_path / "missing.obj")
+    assert e.value.code == "bad-file" and isinstance(e.value, OSError)
+    assert issubclass(nusselt.InputError, nusselt.Error) and issubclass(nusselt.FileError, nusselt.Error)

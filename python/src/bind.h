@@ -41,10 +41,19 @@ class RowView {
   std::size_t rows() const { return rows_; }
   const char* name() const { return name_; }
   // Row i of the broadcast array (row 0 when this argument has a single row).
-  Vec3 operator[](std::size_t i) const {
+  Vec3 operator[](std::size_t i) const { return At<false>(i); }
+  // The same; kUnit promises unit_columns() (the compiler then knows the column stride).
+  template <bool kUnit>
+  Vec3 At(std::size_t i) const {
     const double* p = data_ + static_cast<std::int64_t>(i) * s0_;
-    return Vec3(p[0], p[s1_], p[2 * s1_]);
+    if constexpr (kUnit) {
+      return Vec3(p[0], p[1], p[2]);
+    } else {
+      return Vec3(p[0], p[s1_], p[2 * s1_]);
+    }
   }
+  // The three coordinates of a row are adjacent (column stride 1: every C-ordered array).
+  bool unit_columns() const { return s1_ == 1; }
   // Throws nusselt::Error kNonFiniteInput naming `function`, the argument and the first row
   // with a NaN or an infinity.
   void CheckFinite(const char* function) const;

@@ -10,6 +10,7 @@
 // row throws, the arguments of that row are searched for the culprit and the error is raised
 // again naming the argument and its row. Every other error (compare_along_arc's precondition) is
 // raised again with the row prepended. Rows before the failing one are not reported.
+#include <type_traits>
 #include <vector>
 
 #include "bind.h"
@@ -25,22 +26,32 @@ using Signs = nb::ndarray<nb::numpy, std::int8_t>;
 struct CircleView {
   RowView p, q;
   bool plane;
-  GreatCircle operator[](std::size_t i) const {
-    return plane ? GreatCircle::Plane(p[i]) : GreatCircle::Edge(p[i], q[i]);
+  template <bool kUnit>
+  GreatCircle At(std::size_t i) const {
+    return plane ? GreatCircle::Plane(p.At<kUnit>(i))
+                 : GreatCircle::Edge(p.At<kUnit>(i), q.At<kUnit>(i));
   }
 };
 
-// out[i] = sign(i) for every broadcast row i of `args`, with the GIL released; errors as in the
-// file comment.
+// out[i] = sign(i, unit) for every broadcast row i of `args`, with the GIL released; errors as in
+// the file comment. `unit` is std::true_type when every argument has unit column stride (then
+// RowView::At<true> reads it), std::false_type otherwise: one loop per case, so the common
+// C-ordered input gets the loop with constant strides.
 template <class SignOfRow>
 Signs Run(const char* function, const std::vector<const RowView*>& args, SignOfRow sign) {
   const std::size_t n = BroadcastRows(function, args);
   Signs out = NewArray<std::int8_t>(n);
   std::int8_t* s = out.data();
+  bool unit = true;
+  for (const RowView* a : args) unit = unit && a->unit_columns();
   nb::gil_scoped_release release;
   std::size_t i = 0;
   try {
-    for (; i < n; ++i) s[i] = static_cast<std::int8_t>(robust::ToInt(sign(i)));
+    if (unit) {
+      for (; i < n; ++i) s[i] = static_cast<std::int8_t>(robust::ToInt(sign(i, std::true_type{})));
+    } else {
+      for (; i < n; ++i) s[i] = static_cast<std::int8_t>(robust::ToInt(sign(i, std::false_type{})));
+    }
   } catch (const Error& e) {
     if (e.code() == ErrorCode::kNonFiniteInput) {
       for (const RowView* a : args) a->CheckFiniteRow(function, i);
@@ -53,14 +64,18 @@ Signs Run(const char* function, const std::vector<const RowView*>& args, SignOfR
 
 Signs Orient(const Rows& x, const Rows& a, const Rows& b, const Rows& c) {
   const RowView vx(x, "x"), va(a, "a"), vb(b, "b"), vc(c, "c");
-  return Run("orient", {&vx, &va, &vb, &vc},
-             [&](std::size_t i) { return robust::Orient(vx[i], va[i], vb[i], vc[i]); });
+  return Run("orient", {&vx, &va, &vb, &vc}, [&](std::size_t i, auto u) {
+    constexpr bool k = decltype(u)::value;
+    return robust::Orient(vx.At<k>(i), va.At<k>(i), vb.At<k>(i), vc.At<k>(i));
+  });
 }
 
 Signs PlaneSide(const Rows& x, const Rows& nrm, const Rows& v) {
   const RowView vx(x, "x"), vn(nrm, "n"), vv(v, "v");
-  return Run("plane_side", {&vx, &vn, &vv},
-             [&](std::size_t i) { return robust::PlaneSide(vx[i], vn[i], vv[i]); });
+  return Run("plane_side", {&vx, &vn, &vv}, [&](std::size_t i, auto u) {
+    constexpr bool k = decltype(u)::value;
+    return robust::PlaneSide(vx.At<k>(i), vn.At<k>(i), vv.At<k>(i));
+  });
 }
 
 Signs ImplicitSide(const Rows& x, const Rows& p1, const Rows& q1, bool plane1, const Rows& p2,
@@ -73,8 +88,10 @@ Signs ImplicitSide(const Rows& x, const Rows& p1, const Rows& q1, bool plane1, c
   if (!plane1) used.push_back(&c1.q);
   if (!plane2) used.push_back(&c2.q);
   if (!plane3) used.push_back(&c3.q);
-  return Run("implicit_side", used,
-             [&](std::size_t i) { return robust::ImplicitSide(vx[i], c1[i], c2[i], c3[i]); });
+  return Run("implicit_side", used, [&](std::size_t i, auto u) {
+    constexpr bool k = decltype(u)::value;
+    return robust::ImplicitSide(vx.At<k>(i), c1.At<k>(i), c2.At<k>(i), c3.At<k>(i));
+  });
 }
 
 Signs CompareAlongArc(const Rows& x, const Rows& a, const Rows& b, const Rows& p1, const Rows& q1,
@@ -85,8 +102,9 @@ Signs CompareAlongArc(const Rows& x, const Rows& a, const Rows& b, const Rows& p
   std::vector<const RowView*> used = {&vx, &va, &vb, &d1.p, &d2.p};
   if (!plane1) used.push_back(&d1.q);
   if (!plane2) used.push_back(&d2.q);
-  return Run("compare_along_arc", used, [&](std::size_t i) {
-    return robust::CompareAlongArc(vx[i], va[i], vb[i], d1[i], d2[i]);
+  return Run("compare_along_arc", used, [&](std::size_t i, auto u) {
+    constexpr bool k = decltype(u)::value;
+    return robust::CompareAlongArc(vx.At<k>(i), va.At<k>(i), vb.At<k>(i), d1.At<k>(i), d2.At<k>(i));
   });
 }
 

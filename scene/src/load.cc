@@ -28,12 +28,15 @@ std::string Lower(std::string s) {
 
 // The reader for a file, by its extension.
 Scene ReadFile(const std::string& path, const LoadOptions& options) {
+  const std::string ext = Lower(fs::path(path).extension().string());
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     throw Error(ErrorCode::kBadFile,
-                path + ": is a folder, not a scene file (" + std::string(kKnownFormats) + ")");
+                path + (ext == ".obj"   ? ": is a folder, not an OBJ file"
+                        : ext == ".xml" ? ": is a folder, not a Mitsuba XML file"
+                                        : ": is a folder, not a scene file (" +
+                                              std::string(kKnownFormats) + ")"));
   }
-  const std::string ext = Lower(fs::path(path).extension().string());
   if (ext == ".obj") return internal::ReadObj(path, options);
   if (ext == ".xml") return internal::ReadMitsuba(path, options);
   if (ext.empty()) {
@@ -74,7 +77,17 @@ void CheckLoadOptions(const LoadOptions& options) {
   }
 }
 
+void WarnIfNoFaces(Scene& scene) {
+  if (scene.faces.empty()) scene.warnings.push_back(scene.source + ": no faces");
+}
+
 }  // namespace internal
+
+void RequireFaces(const Scene& scene, std::string_view command) {
+  if (!scene.faces.empty()) return;
+  throw Error(ErrorCode::kBadFile,
+              scene.source + ": no faces (" + std::string(command) + " needs at least one)");
+}
 
 void ApplyMaterialOptions(Scene& scene, const LoadOptions& options) {
   // Check every override before changing anything.
@@ -107,6 +120,7 @@ Scene LoadScene(const std::string& source, const LoadOptions& options) {
                     ? internal::ReadBuiltin(source.substr(kBuiltinPrefix.size()), options)
                     : ReadFile(source, options);
   scene.source = source;
+  internal::WarnIfNoFaces(scene);
   ApplyMaterialOptions(scene, options);
   return scene;
 }

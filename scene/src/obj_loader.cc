@@ -280,6 +280,13 @@ class MtlReader : public tinyobj::MaterialReader {
                   std::map<std::string, int>* map, std::string* warn, std::string* err) override {
     fs::path p(name);
     if (p.is_relative()) p = dir_ / p;
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      // A folder opens as an empty stream: refuse it here, reported with its mtllib line.
+      tried_[name] = p.string();
+      folders_.insert(name);
+      return false;
+    }
     std::ifstream in(p, std::ios::binary);
     if (!in) {
       tried_[name] = p.string();
@@ -287,21 +294,32 @@ class MtlReader : public tinyobj::MaterialReader {
     }
     std::ostringstream raw;
     raw << in.rdbuf();
+    if (in.bad()) {
+      if (error_.empty()) error_ = p.string() + ": read error";
+      return false;
+    }
     std::string text;
     ForEachLine(raw.str(), [&](std::string_view l, int) {
       while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.remove_suffix(1);
       text.append(l);
       text += '\n';
     });
+    const std::size_t before = scanned_.size();
     ForEachLine(text, [&](std::string_view l, int line) {
       if (error_.empty()) ScanLine(p.string(), l, line);
     });
-    std::istringstream stream(text);
-    tinyobj::LoadMtl(map, materials, &stream, warn, err);
+    // A file without a newmtl (empty, or comments only: any other line before the first newmtl
+    // is an error) defines nothing; tinyobjloader would add an unnamed material for it, which no
+    // usemtl can name and the validation pass does not know.
+    if (scanned_.size() > before) {
+      std::istringstream stream(text);
+      tinyobj::LoadMtl(map, materials, &stream, warn, err);
+    }
     loaded_.insert(name);
     return true;
   }
   bool Loaded(const std::string& name) const { return loaded_.count(name) > 0; }
+  bool Folder(const std::string& name) const { return folders_.count(name) > 0; }
   std::string Tried(const std::string& name) const {
     const auto it = tried_.find(name);
     return it == tried_.end() ? name : it->second;
@@ -360,6 +378,7 @@ class MtlReader : public tinyobj::MaterialReader {
 
   fs::path dir_;
   std::set<std::string> loaded_;
+  std::set<std::string> folders_;  // names that resolved to a folder
   std::map<std::string, std::string> tried_;
   std::vector<Scanned> scanned_;
   std::string error_;
@@ -367,6 +386,10 @@ class MtlReader : public tinyobj::MaterialReader {
 
 // The whole file, without a UTF-8 byte order mark.
 std::string ReadText(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw Error(ErrorCode::kBadFile, path + ": is a folder, not an OBJ file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error(ErrorCode::kBadFile, path + ": cannot open the file (" +
@@ -454,10 +477,20 @@ void CheckMaterialReferences(const std::string& path, const Scan& scan, const Mt
     bool found = false;
     for (const std::string& n : names) found = found || reader.Loaded(n);
     if (!found) {
+      // "material library 'a.mtl' not found", "... 'm.mtl' is a folder", or each name's reason.
       std::string list;
-      for (const std::string& n : names)
+      bool folder = false, all_folders = true;
+      for (const std::string& n : names) {
+        folder = folder || reader.Folder(n);
+        all_folders = all_folders && reader.Folder(n);
+      }
+      for (const std::string& n : names) {
         list += (list.empty() ? "'" : ", '") + reader.Tried(n) + "'";
-      missing(line, "material library " + list + " not found");
+        if (folder && !all_folders) list += reader.Folder(n) ? " is a folder" : " not found";
+      }
+      if (!folder) list += " not found";
+      if (all_folders) list += names.size() == 1 ? " is a folder" : " are folders";
+      missing(line, "material library " + list);
     }
     for (const std::string& n : names) libraries += (libraries.empty() ? "" : ", ") + n;
   }
@@ -528,6 +561,7 @@ Scene ReadObj(const std::string& path, const LoadOptions& options) {
 
 Scene LoadObj(const std::string& path, const LoadOptions& options) {
   Scene scene = internal::ReadObj(path, options);
+  internal::WarnIfNoFaces(scene);
   ApplyMaterialOptions(scene, options);
   return scene;
 }

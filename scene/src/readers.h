@@ -13,6 +13,10 @@ namespace nusselt::scene::internal {
 // Throws kBadOption for a planarity tolerance that is not finite and positive.
 void CheckLoadOptions(const LoadOptions& options);
 
+// Adds the warning "SOURCE: no faces" to a scene without faces (RequireFaces, load.h, makes it an
+// error for the commands that need faces). Every public entry point calls it once, after reading.
+void WarnIfNoFaces(Scene& scene);
+
 // obj_loader.cc: the OBJ + MTL reader of obj.h.
 Scene ReadObj(const std::string& path, const LoadOptions& options);
 

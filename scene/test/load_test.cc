@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,34 @@ TEST(LoadScene, RefusesWhatIsNotASceneFileNamingThePath) {
   // The OBJ reader's own errors come through unchanged.
   const std::string bad = d.Write("bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n");
   ExpectError(bad, ErrorCode::kBadFile, {bad + ":3:", "refers to no vertex"});
+}
+
+// A scene without faces loads with a warning; RequireFaces turns it into the error of the
+// commands that need faces, naming the source.
+TEST(LoadScene, NoFacesIsAWarningAndRequireFacesAnError) {
+  TempDir d;
+  const std::string empty = d.Write("empty.obj", "");
+  const Scene s = LoadScene(empty);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0], empty + ": no faces");
+  try {
+    RequireFaces(s, "nusselt radiosity");
+    ADD_FAILURE() << "no error for a scene without faces";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kBadFile);
+    EXPECT_EQ(std::string(e.what()),
+              "bad-file: " + empty + ": no faces (nusselt radiosity needs at least one)");
+  }
+  const Scene room = LoadScene(WriteRoom(d, "room.obj"));
+  EXPECT_TRUE(room.warnings.empty());
+  RequireFaces(room, "nusselt radiosity");  // returns
+  // A folder named like a scene of a known format says which format it is not.
+  const std::string folder = d.Path("dir.xml");
+  std::filesystem::create_directories(folder);
+  ExpectError(folder, ErrorCode::kBadFile, {folder + ": is a folder, not a Mitsuba XML file"});
+  const std::string obj = d.Path("dir.obj");
+  std::filesystem::create_directories(obj);
+  ExpectError(obj, ErrorCode::kBadFile, {obj + ": is a folder, not an OBJ file"});
 }
 
 // .xml goes to the Mitsuba reader (mitsuba_test.cc), in any case of the extension; built-in

@@ -230,5 +230,43 @@ TEST(LoadObj, Errors) {
   }
 }
 
+// Path mistakes: the OBJ or an MTL file is a folder; an MTL file that defines nothing; a file
+// without faces (a warning, not an error).
+TEST(LoadObj, FoldersEmptyLibrariesAndNoFaces) {
+  TempDir d;
+  const std::string tri = "v 0 0 1\nv 0 1 1\nv 1 0 1\n";
+  const std::string folder = d.Path("dir.obj");
+  std::filesystem::create_directories(folder);
+  ExpectBadFile(folder, {folder + ": is a folder, not an OBJ file"});
+  std::filesystem::create_directories(d.Path("m.mtl"));
+  const std::string lib = d.Write("lib.obj", "mtllib m.mtl\n" + tri + "f 1 2 3\n");
+  ExpectBadFile(lib, {lib + ":1: material library '" + d.Path("m.mtl") + "' is a folder"});
+  LoadOptions lax;
+  lax.allow_missing_materials = true;
+  const Scene s = LoadObj(lib, lax);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("is a folder"), std::string::npos) << s.warnings[0];
+  // Two names, one a folder, one missing: each with its reason.
+  const std::string two = d.Write("two.obj", "mtllib m.mtl gone.mtl\n" + tri + "f 1 2 3\n");
+  ExpectBadFile(two, {two + ":1:", "m.mtl' is a folder", "gone.mtl' not found"});
+  // An MTL without newmtl defines no material: its library is found, a usemtl names nothing.
+  for (const std::string text : {"", "# only a comment\n\n"}) {
+    d.Write("none.mtl", text);
+    const std::string obj = d.Write("none.obj", "mtllib none.mtl\n" + tri + "f 1 2 3\n");
+    const Scene n = LoadObj(obj);
+    EXPECT_TRUE(n.materials.empty());
+    EXPECT_TRUE(n.warnings.empty()) << n.warnings[0];
+    const std::string use = d.Write("use.obj", "mtllib none.mtl\n" + tri + "usemtl a\nf 1 2 3\n");
+    ExpectBadFile(use, {use + ":5:", "usemtl 'a': no such material"});
+  }
+  for (const std::string text : {"", "v 0 0 0\n", "# nothing\ng group\n"}) {
+    const std::string obj = d.Write("empty.obj", text);
+    const Scene e = LoadObj(obj);
+    EXPECT_TRUE(e.faces.empty());
+    ASSERT_EQ(e.warnings.size(), 1u) << text;
+    EXPECT_EQ(e.warnings[0], obj + ": no faces");
+  }
+}
+
 }  // namespace
 }  // namespace nusselt::scene

@@ -9,13 +9,16 @@
 // file name (letters, digits, '.', '_', '-'; not "." or ".."; at most 200 of them), as
 // scene.mtl when there is no mtllib line. LoadObj resolves relative mtllib names against the
 // OBJ's folder, so the scene finds its MTL; any other name (a path, an escape, one too long for
-// a file name) is not written and must be reported missing.
+// a file name) is not written and must be reported missing. When the MTL part is the single byte
+// NUL (the input ends in two NULs), a folder of that name is made instead, which must be
+// reported as a folder (regressions/obj/mtllib-folder).
 //
 // ## Checks (a violation aborts)
 //
 // - LoadObj with the default options and with permissive ones (allow_non_planar,
 //   allow_missing_materials) either returns or throws nusselt::Error kBadFile whose message names
-//   the OBJ or the MTL file; nothing else is thrown, no sanitizer report;
+//   the OBJ or the MTL file and never says "internal:" (the reader's word for a disagreement of
+//   its two passes, a bug, never the user's mistake); nothing else is thrown, no sanitizer report;
 // - whatever the default options accept, the permissive ones accept with the same faces;
 // - an accepted scene has finite vertices, faces of >= 3 vertices that say their file and line,
 //   material indices in [-1, materials), reflectances in [0, 1], finite non-negative emissions,
@@ -127,6 +130,7 @@ bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* sc
     if (std::getenv("OBJ_FUZZER_VERBOSE")) std::fprintf(stderr, "obj_fuzzer: %s\n", msg.c_str());
     Expect(e.code() == nusselt::ErrorCode::kBadFile, "error code is not kBadFile: " + msg);
     Expect(msg.find(Folder().string()) != std::string::npos, "error message names no file: " + msg);
+    Expect(msg.find("internal:") == std::string::npos, "an internal error on user input: " + msg);
     return false;
   }
 }
@@ -242,7 +246,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fs::path mtl;
   if (has_mtl && !mtl_name.empty()) {
     mtl = dir / mtl_name;
-    Write(mtl, bytes.substr(nul + 1));
+    const std::string_view mtl_bytes = bytes.substr(nul + 1);
+    if (mtl_bytes == std::string_view("\0", 1)) {
+      std::error_code ec;
+      if (!fs::create_directory(mtl, ec) && ec) Fail("cannot create " + mtl.string());
+    } else {
+      Write(mtl, mtl_bytes);
+    }
   }
 
   try {
@@ -268,6 +278,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
 
   std::error_code ec;
-  if (!mtl.empty()) fs::remove(mtl, ec);
+  if (!mtl.empty()) fs::remove_all(mtl, ec);
   return 0;
 }

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "nusselt/scene/scene.h"
@@ -53,7 +54,15 @@ struct LoadOptions {
 //   an extension or with an unknown one (the message names the path and the formats known);
 // - kBadOption for a planarity tolerance that is not finite and positive, an unknown built-in
 //   name (the message lists the known ones), or a bad emitter override (ApplyMaterialOptions).
+// A scene without faces (an empty file, an OBJ with vertices only) is not an error for the
+// readers: it gets the warning "SOURCE: no faces" (Scene::warnings), and every irradiance in it
+// is 0. A command that needs faces calls RequireFaces.
 Scene LoadScene(const std::string& source, const LoadOptions& options = {});
+
+// For the commands that need at least one face (radiosity, render): throws nusselt::Error
+// kBadFile "SOURCE: no faces (COMMAND needs at least one)" when `scene` has none; `command`
+// names the caller ("nusselt radiosity"). Returns otherwise.
+void RequireFaces(const Scene& scene, std::string_view command);
 
 // Applies options.two_sided (every material becomes two-sided; faces without a material stay
 // black and one-sided) and then options.emitters, in order. Throws nusselt::Error kBadOption for

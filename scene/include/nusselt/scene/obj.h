@@ -29,8 +29,10 @@
 //
 // ## Errors (nusselt::Error kBadFile, message "FILE:LINE: reason", faces also "face K")
 //
-// - the file cannot be read; a `mtllib` none of whose files exists, or a `usemtl` naming no loaded
-//   material (unless LoadOptions::allow_missing_materials: then a warning, and material -1);
+// - the file cannot be read or is a folder ("PATH: is a folder, not an OBJ file"); a `mtllib`
+//   none of whose files exists as a file ("material library 'm.mtl' not found" / "is a folder"),
+//   or a `usemtl` naming no loaded material (unless LoadOptions::allow_missing_materials: then a
+//   warning, and material -1); an MTL file that cannot be read;
 // - a malformed statement: a vertex that is not 3 (or 4, 6, 7) numbers, a face reference that is
 //   not an integer, is 0 or out of range, a face with fewer than 3 references or more than 255
 //   (tinyobjloader's limit), an unknown statement, free-form geometry (`curv`, `surf`, ...);
@@ -43,7 +45,10 @@
 //   cornell-box/CornellBox-Original.obj's leftWall (face 4, line 62) is non-planar by 0.005
 //   (1.8e-3 of its diameter 2.84) and cornell-box-mm's red wall (face 7, line 77) by 0.8 mm
 //   (1.0e-3 of 784 mm): both load only with allow_non_planar.
-// Warnings (Scene::warnings) never change the geometry.
+// A file without faces is no error: the warning "PATH: no faces" (load.h RequireFaces). An MTL
+// file without `newmtl` (empty, or comments only) defines no material. Warnings
+// (Scene::warnings) never change the geometry. No message on any input says "internal:" (that
+// would be a disagreement of the two passes, a bug; verify/fuzz/obj_fuzzer.cc fails on it).
 #pragma once
 
 #include <string>

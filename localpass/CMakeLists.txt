@@ -25,7 +25,9 @@ install(DIRECTORY include/nusselt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(nusselt
   app/main.cc
+  app/command_line.cc
   app/export_command.cc
+  app/files.cc
   app/info_command.cc
   app/irradiance_command.cc
   app/radiosity_command.cc
@@ -78,6 +80,7 @@ if(NUSSELT_BUILD_TESTS)
   # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
   add_executable(nusselt_localpass_test
     test/camera_test.cc
+    test/cli_errors_test.cc
     test/export_cli_test.cc
     test/image_test.cc
     test/irradiance_cli_test.cc
@@ -91,5 +94,6 @@ if(NUSSELT_BUILD_TESTS)
     NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")
   add_dependencies(nusselt_localpass_test nusselt)
   nusselt_target_options(nusselt_localpass_test)
-  gtest_discover_tests(nusselt_localpass_test DISCOVERY_TIMEOUT 60)
+  # NO_PRETTY_VALUES: the table rows of cli_errors_test.cc are named CliErrors/CliTable.Row/NAME.
+  gtest_discover_tests(nusselt_localpass_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endif()

@@ -7,15 +7,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
 
+#include "files.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/load.h"
@@ -33,17 +34,40 @@ struct Query {
   throw Error(ErrorCode::kBadFile, file + ": " + why);
 }
 
-std::vector<Query> ReadPoints(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Bad(path, "cannot open the points file");
-  nlohmann::json j;
+// The points file parsed as JSON; a syntax error is "PATH:LINE: ..." with the column and
+// nlohmann::json's reason, a file that stops early says so.
+nlohmann::json ParsePoints(const std::string& path) {
+  const std::string text = ReadWholeFile(path, "a points file (JSON)");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    Bad(path,
+        "the file is empty (expected a JSON array of points [{\"p\":[x,y,z],"
+        "\"n\":[nx,ny,nz]}, ...])");
+  }
   try {
-    j = nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.what(): "[json.exception.parse_error.101] parse error at line L, column C: REASON".
+    const std::string what = e.what();
+    static const std::regex kAt(R"(at line ([0-9]+), column ([0-9]+): (.*)$)");
+    std::smatch m;
+    if (!std::regex_search(what, m, kAt)) Bad(path, "invalid JSON: " + what);
+    const std::string where = path + ":" + m[1].str() + ": ";
+    if (e.byte > text.size()) {
+      throw Error(ErrorCode::kBadFile,
+                  where + "invalid JSON: the file ends in the middle (" + m[3].str() + ")");
+    }
+    throw Error(ErrorCode::kBadFile,
+                where + "invalid JSON at column " + m[2].str() + ": " + m[3].str());
   } catch (const nlohmann::json::exception& e) {
+    // Not a syntax error: a number beyond the range of double ("number overflow parsing '1e400'").
     std::string what = e.what();
     const std::size_t at = what.find("] ");
     Bad(path, "invalid JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
   }
+}
+
+std::vector<Query> ReadPoints(const std::string& path) {
+  const nlohmann::json j = ParsePoints(path);
   if (!j.is_array())
     Bad(path, "expected an array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...]");
   std::vector<Query> out;
@@ -79,6 +103,8 @@ std::vector<Query> ReadPoints(const std::string& path) {
 }  // namespace
 
 int RunIrradiance(const IrradianceCommandOptions& options) {
+  // A points file that cannot be read is reported before the scene is loaded (which can take long).
+  CheckReadableFile(options.points, "a points file (JSON)");
   const scene::Scene scene = LoadSceneFromArguments(options.scene_args);
   const std::vector<Query> points = ReadPoints(options.points);
 

@@ -14,15 +14,12 @@
 // Scene options (scene_args.h): --two-sided, --emitter MATERIAL=R,G,B, --allow-non-planar,
 // --allow-missing-materials, --planarity-tolerance T.
 //
-// Exit status: 0 on success; 1 on an error (bad input, unwritable file: the message names it and
-// its nusselt::ErrorCode) or a failed self-check; CLI11's non-zero codes for unknown or malformed
-// options.
-#include <cstdio>
-#include <exception>
+// Exit status (command_line.h, README): 0 success; 1 bad input or a failed check; 2 usage.
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "command_line.h"
 #include "export_command.h"
 #include "info_command.h"
 #include "irradiance_command.h"
@@ -44,7 +41,10 @@ int main(int argc, char** argv) {
       "demo",
       "Naive double vs exact orientation on a near-degenerate grid of ulp steps; "
       "writes demo-orient.png");
-  demo_command->add_option("--out", demo.out_dir, "Folder for demo-orient.png (created if missing)")
+  demo_command
+      ->add_option("--out", demo.out_dir,
+                   "Folder for demo-orient.png (created if missing; an existing demo-orient.png is "
+                   "replaced)")
       ->type_name("DIR")
       ->capture_default_str();
   demo_command->add_flag("--json", demo.json, "Print the summary as one JSON object");
@@ -104,18 +104,13 @@ int main(int argc, char** argv) {
                    "Also write a flat-shaded picture of the patch solution")
       ->type_name("FILE.png");
 
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+  if (const auto status = nusselt::app::ParseCommandLine(app, argc, argv)) return *status;
+  return nusselt::app::RunCommand(app, [&] {
     if (*demo_command) return nusselt::app::RunOrientDemo(demo);
     if (*irr_command) return nusselt::app::RunIrradiance(irr);
     if (*info_command) return nusselt::app::RunInfo(info);
     if (*rad_command) return nusselt::app::RunRadiosity(rad);
     if (*export_command) return nusselt::app::RunExport(exp);
-  } catch (const std::exception& e) {
-    // nusselt::Error's message starts with its code name ("bad-file: ...").
-    std::fprintf(stderr, "nusselt: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return nusselt::app::kExitSuccess;
+  });
 }

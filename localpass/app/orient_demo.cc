@@ -6,11 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <system_error>
 
 #include <nlohmann/json.hpp>
 
-#include "nusselt/robust/error.h"
+#include "files.h"
 #include "png_image.h"
 #include "stages.h"
 
@@ -223,16 +222,13 @@ void PrintJson(const OrientDemoResult& r, const std::string& image_path) {
 }  // namespace
 
 int RunOrientDemo(const OrientDemoOptions& options) {
-  const OrientDemoResult r = ComputeOrientDemo();
-
-  std::error_code ec;
-  std::filesystem::create_directories(options.out_dir, ec);
-  if (ec) {
-    throw Error(ErrorCode::kBadFile,
-                "cannot create output folder '" + options.out_dir + "': " + ec.message());
-  }
+  // The output is checked (its folder created) before the work, not after.
+  CheckOutputDir(options.out_dir);
   const std::string image_path =
       (std::filesystem::path(options.out_dir) / "demo-orient.png").string();
+  CheckOutputFile(image_path);
+  const OrientDemoResult r = ComputeOrientDemo();
+
   WritePng(RenderImage(r), image_path);
 
   if (options.json) {

@@ -48,7 +48,8 @@ struct OrientDemoResult {
 // map depends only on IEEE double arithmetic with round-to-nearest and no contraction).
 OrientDemoResult ComputeOrientDemo();
 
-// Runs `nusselt demo`: computes, writes <out_dir>/demo-orient.png, prints the report or JSON.
+// Runs `nusselt demo`: checks (creates) out_dir, computes, writes <out_dir>/demo-orient.png
+// (replacing an existing file of that name, files.h), prints the report or JSON.
 // Returns the process exit status: 0, or 1 when the exact map disagrees with the closed form
 // (which would be a bug in nusselt::robust). Throws nusselt::Error when the image cannot be
 // written.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "files.h"
 #include "nusselt/robust/error.h"
 
 namespace nusselt::app {
@@ -45,12 +46,15 @@ void WritePng(const RgbImage& image, const std::string& path) {
   png.height = static_cast<png_uint_32>(image.height());
   png.format = PNG_FORMAT_RGB;
   const png_int_32 row_stride = image.width() * 3;
-  if (png_image_write_to_file(&png, path.c_str(), 0, image.bytes().data(), row_stride, nullptr) ==
-      0) {
-    const std::string message = png.message;
-    png_image_free(&png);
-    throw Error(ErrorCode::kBadFile, "cannot write PNG '" + path + "': " + message);
-  }
+  // Written whole or not at all (files.h): a failure leaves no partial image under `path`.
+  WriteFileAtomically(path, [&](const std::string& temp) {
+    if (png_image_write_to_file(&png, temp.c_str(), 0, image.bytes().data(), row_stride, nullptr) ==
+        0) {
+      const std::string message = png.message;
+      png_image_free(&png);
+      throw Error(ErrorCode::kBadFile, path + ": cannot write the PNG (" + message + ")");
+    }
+  });
 }
 
 }  // namespace nusselt::app

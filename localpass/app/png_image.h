@@ -31,8 +31,9 @@ class RgbImage {
   std::vector<std::uint8_t> bytes_;
 };
 
-// Writes the image as an 8-bit RGB PNG. Throws nusselt::Error with code kBadFile, naming the path
-// and libpng's message, when the file cannot be written.
+// Writes the image as an 8-bit RGB PNG, whole or not at all (files.h WriteFileAtomically: an
+// existing regular file is replaced, a folder is not). Throws nusselt::Error kBadFile
+// "PATH: reason" (libpng's message, or the system's) when the file cannot be written.
 void WritePng(const RgbImage& image, const std::string& path);
 
 }  // namespace nusselt::app

@@ -3,8 +3,9 @@
 #
 #   cmake -DCOMMAND=exe "-DARGS=a|b|c" -DSTATUS=1|usage "-DSTDERR=text" -P expect_failure.cmake
 #
-# Passes when the command exits with STATUS (a number, or `usage`: a CLI11 usage error, 100 to
-# 127), prints nothing on stdout, and its stderr contains STDERR (plain text, not a regex).
+# Passes when the command exits with STATUS (a number, or `usage`: 2, the usage error of
+# localpass/app/command_line.h), prints nothing on stdout, and its stderr contains STDERR (plain
+# text, not a regex).
 cmake_minimum_required(VERSION 3.25)
 
 foreach(var COMMAND STATUS STDERR)
@@ -16,10 +17,9 @@ string(REPLACE "|" ";" args "${ARGS}")
 execute_process(COMMAND "${COMMAND}" ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(run "${COMMAND} ${args}\n--- exit status ${rc}\n--- stdout\n${out}\n--- stderr\n${err}")
 if(STATUS STREQUAL "usage")
-  if(NOT rc MATCHES "^[0-9]+$" OR rc LESS 100 OR rc GREATER 127)
-    message(FATAL_ERROR "expected a usage error (exit status 100 to 127):\n${run}")
-  endif()
-elseif(NOT rc STREQUAL STATUS)
+  set(STATUS 2)
+endif()
+if(NOT rc STREQUAL STATUS)
   message(FATAL_ERROR "expected exit status ${STATUS}:\n${run}")
 endif()
 if(NOT out STREQUAL "")

@@ -81,7 +81,7 @@ TEST(ExportCli, SceneOrBuiltinExactlyOnce) {
   EXPECT_TRUE(IsUsage(no_out.code)) << no_out.code << ": " << no_out.err;
   EXPECT_NE(no_out.err.find("--out"), std::string::npos) << no_out.err;
   const Result unknown = RunCli(d, "export --builtin nope --out " + Quote(d.Path("n")));
-  EXPECT_EQ(unknown.code, 1);
+  EXPECT_EQ(unknown.code, 2);  // bad-option: a usage error (localpass/app/command_line.h)
   EXPECT_NE(unknown.err.find("unknown built-in scene 'nope' (known: living-room)"),
             std::string::npos)
       << unknown.err;

@@ -376,14 +376,14 @@ TEST(IrradianceCli, EmitterOverridesAndTwoSided) {
 
   const std::string base = "irradiance " + Quote(obj) + " --points " + Quote(pts);
   const Result ghost = RunCli(d, base + " --emitter ghost=1,1,1");
-  EXPECT_EQ(ghost.code, 1);
+  EXPECT_EQ(ghost.code, 2);  // an option the scene cannot use: a usage error
   EXPECT_NE(ghost.err.find("emitter 'ghost'"), std::string::npos) << ghost.err;
   EXPECT_NE(ghost.err.find("'dark'"), std::string::npos) << ghost.err;  // lists the materials
   EXPECT_TRUE(ghost.out.empty());
   for (const std::string bad : {"dark=1,2", "dark=1,-2,3", "dark=1,2,3,4", "=1,2,3", "dark",
                                 "dark=1,x,3", "dark=inf,0,0"}) {
     const Result r = RunCli(d, base + " --emitter '" + bad + "'");
-    EXPECT_GE(r.code, 100) << bad << ": " << r.err;  // a usage error (CLI11), not a run
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;  // a usage error, not a run
     EXPECT_NE(r.err.find("--emitter"), std::string::npos) << bad << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << bad;
   }
@@ -429,7 +429,7 @@ TEST(IrradianceCli, Errors) {
   bad_points("key.json", "[{\"p\":[0,0,0],\"n\":[0,0,1],\"normal\":1}]", "unknown key");
   bad_points("huge.json", "[{\"p\":[0,0,1e400],\"n\":[0,0,1]}]", "");
   expect_error("irradiance " + Quote(good) + " --points " + Quote(d.Path("none.json")),
-               {"none.json", "cannot open"});
+               {"none.json", "no such file"});
   expect_error("irradiance " + Quote(good) + " --points " + Quote(pts) + " --bogus", {"--bogus"});
   expect_error("irradiance " + Quote(good), {"--points"});
   // Sources LoadScene refuses, naming them.

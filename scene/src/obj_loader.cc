@@ -64,6 +64,17 @@ void ForEachLine(std::string_view text, F statement) {
   }
 }
 
+// "PATH:LINE: contains a NUL byte (not a text file)" for the first NUL in `text`, else "":
+// tinyobjloader reads names as C strings, so a NUL would cut a name short for it and not for
+// the validation pass.
+std::string NulByte(const std::string& path, std::string_view text) {
+  const std::size_t at = text.find('\0');
+  if (at == std::string_view::npos) return {};
+  int line = 0;
+  ForEachLine(text.substr(0, at + 1), [&](std::string_view, int l) { line = l; });
+  return path + ":" + std::to_string(line) + ": contains a NUL byte (not a text file)";
+}
+
 // 'text' (built by appending: GCC 12 -O3 warns falsely, -Wrestrict, on "'" + std::string).
 std::string Quoted(std::string_view text) {
   std::string r(1, '\'');
@@ -298,6 +309,10 @@ class MtlReader : public tinyobj::MaterialReader {
       if (error_.empty()) error_ = p.string() + ": read error";
       return false;
     }
+    if (const std::string nul = NulByte(p.string(), raw.str()); !nul.empty()) {
+      if (error_.empty()) error_ = nul;
+      return false;
+    }
     std::string text;
     ForEachLine(raw.str(), [&](std::string_view l, int) {
       while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.remove_suffix(1);
@@ -401,6 +416,9 @@ std::string ReadText(const std::string& path) {
   if (in.bad()) throw Error(ErrorCode::kBadFile, path + ": read error");
   std::string text = s.str();
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  if (const std::string nul = NulByte(path, text); !nul.empty()) {
+    throw Error(ErrorCode::kBadFile, nul);
+  }
   return text;
 }
 

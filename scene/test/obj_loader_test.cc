@@ -259,6 +259,13 @@ TEST(LoadObj, FoldersEmptyLibrariesAndNoFaces) {
     const std::string use = d.Write("use.obj", "mtllib none.mtl\n" + tri + "usemtl a\nf 1 2 3\n");
     ExpectBadFile(use, {use + ":5:", "usemtl 'a': no such material"});
   }
+  // A NUL byte (a binary file): the line it is on.
+  const std::string nul = d.Write("nul.obj", tri + "f 1 2" + std::string(1, '\0') + " 3\n");
+  ExpectBadFile(nul, {nul + ":4: contains a NUL byte"});
+  d.Write("nul.mtl", "# x\nnewmtl w" + std::string(1, '\0') + "x\n");
+  const std::string nulmtl =
+      d.Write("nulmtl.obj", "mtllib nul.mtl\n" + tri + "usemtl w\nf 1 2 3\n");
+  ExpectBadFile(nulmtl, {d.Path("nul.mtl") + ":2: contains a NUL byte"});
   for (const std::string text : {"", "v 0 0 0\n", "# nothing\ng group\n"}) {
     const std::string obj = d.Write("empty.obj", text);
     const Scene e = LoadObj(obj);

@@ -32,7 +32,8 @@
 // - the file cannot be read or is a folder ("PATH: is a folder, not an OBJ file"); a `mtllib`
 //   none of whose files exists as a file ("material library 'm.mtl' not found" / "is a folder"),
 //   or a `usemtl` naming no loaded material (unless LoadOptions::allow_missing_materials: then a
-//   warning, and material -1); an MTL file that cannot be read;
+//   warning, and material -1); an MTL file that cannot be read; a NUL byte in the OBJ or an MTL
+//   file (a binary file; the line it is on);
 // - a malformed statement: a vertex that is not 3 (or 4, 6, 7) numbers, a face reference that is
 //   not an integer, is 0 or out of range, a face with fewer than 3 references or more than 255
 //   (tinyobjloader's limit), an unknown statement, free-form geometry (`curv`, `surf`, ...);

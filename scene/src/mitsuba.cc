@@ -793,6 +793,7 @@ Scene ReadMitsuba(const std::string& path, const LoadOptions& options) {
 Scene LoadMitsuba(const std::string& path, const LoadOptions& options) {
   internal::CheckLoadOptions(options);
   Scene scene = internal::ReadMitsuba(path, options);
+  internal::WarnIfNoFaces(scene);
   ApplyMaterialOptions(scene, options);
   return scene;
 }

@@ -20,7 +20,6 @@
 #include <system_error>
 #include <utility>
 
-#include "irradiance_command.h"
 #include "nusselt/localpass/bounded_gather.h"
 #include "nusselt/localpass/camera.h"
 #include "nusselt/localpass/image.h"
@@ -33,6 +32,7 @@
 #include "nusselt/robust/error.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/load.h"
+#include "scene_args.h"
 
 namespace nusselt::app {
 namespace {
@@ -80,25 +80,6 @@ void CheckOutputFolder(const std::string& prefix) {
     BadFile(prefix, "the output folder '" + folder.string() + "' does not exist");
   }
   if (p.has_filename() == false) BadOption("--out: '" + prefix + "' names a folder, not a prefix");
-}
-
-scene::Scene Load(const RenderCommandOptions& o) {
-  scene::LoadOptions load;
-  load.planarity_tolerance = o.planarity_tolerance;
-  load.allow_non_planar = o.allow_non_planar;
-  load.allow_missing_materials = o.allow_missing_materials;
-  load.two_sided = o.two_sided;
-  for (const std::string& text : o.emitters) {
-    scene::EmitterOverride e;
-    const std::string why = ParseEmitter(text, &e);
-    if (!why.empty()) BadOption("--emitter: " + why);
-    load.emitters.push_back(e);
-  }
-  if (!o.scene.empty() && !o.builtin.empty()) {
-    BadOption("give either a SCENE or --builtin NAME, not both");
-  }
-  if (o.scene.empty() && o.builtin.empty()) BadOption("no scene: give SCENE or --builtin NAME");
-  return scene::LoadScene(o.builtin.empty() ? o.scene : "builtin:" + o.builtin, load);
 }
 
 // A progress bar with ETA on stderr (only when it is a terminal).
@@ -294,10 +275,7 @@ int RunRender(const RenderCommandOptions& o) {
   }
   CheckOutputFolder(o.out);
 
-  const auto scene = std::make_shared<const scene::Scene>(Load(o));
-  for (const std::string& w : scene->warnings) {
-    std::fprintf(stderr, "nusselt: warning: %s\n", w.c_str());
-  }
+  const auto scene = std::make_shared<const scene::Scene>(LoadSceneFromArguments(o.scene_args));
   scene::Camera cam;
   if (!o.camera.empty()) {
     cam = cam_override;

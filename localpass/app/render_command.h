@@ -5,7 +5,7 @@
 //                  [--solution SOLUTION.json] [--direct] [--brute-force] [--threads N]
 //                  [--camera ex,ey,ez,lx,ly,lz,ux,uy,uz,fov] [--tile K/N] [--exposure EV]
 //                  [--write-points] [--max-patch-size S] [--energy-threshold E] [--max-level L]
-//                  [scene loader options of `nusselt irradiance`]
+//                  [scene options of scene_args.h]
 //   nusselt merge PREFIX.tile1of3.json PREFIX.tile2of3.json ... [--out PREFIX]
 //
 // The radiosity gathered: --direct: B = E on the front of every patch (the octree built on the
@@ -41,11 +41,12 @@
 #include <string>
 #include <vector>
 
+#include "scene_args.h"
+
 namespace nusselt::app {
 
 struct RenderCommandOptions {
-  std::string scene;          // scene::LoadScene source (SCENE or builtin:NAME)
-  std::string builtin;        // --builtin NAME
+  SceneArguments scene_args;  // SCENE | --builtin NAME and the loader options (scene_args.h)
   std::string out;            // PREFIX
   int width = 0, height = 0;  // 0: the scene camera's size, else 160 x 120
   int spp = 1;
@@ -64,12 +65,6 @@ struct RenderCommandOptions {
   // solution's, or the octree's defaults.
   double max_patch_size = -1.0, energy_threshold = -1.0;
   int max_level = -1;
-  // Scene loader options, as for `nusselt irradiance`.
-  bool allow_non_planar = false;
-  bool allow_missing_materials = false;
-  double planarity_tolerance = 1e-6;
-  bool two_sided = false;
-  std::vector<std::string> emitters;
 };
 
 struct MergeCommandOptions {

@@ -119,7 +119,7 @@ TEST(RenderCli, TilesMergeToTheSingleRunBytes) {
   }
   // A missing band, a band given twice, a band of another render: refused.
   r = RunCli(d, "merge " + Q(d.Path("band.tile1of3.json")) + " " + Q(d.Path("band.tile2of3.json")));
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("band 3 of 3 is missing"), std::string::npos) << r.err;
   r = RunCli(d, "merge " + Q(d.Path("band.tile1of3.json")) + " " + Q(d.Path("band.tile1of3.json")));
   EXPECT_EQ(r.code, 1);
@@ -212,23 +212,23 @@ TEST(RenderCli, BadInputFailsAndLeavesNoFiles) {
   const std::vector<std::string> before = Files(d);
   struct Case {
     std::string args;
-    int code;  // 109: any non-zero status (CLI11's usage codes or ours)
+    int code;  // 2: a usage error (bad option), 1: bad input; 109: any non-zero status
     std::string message;
   };
   const std::vector<Case> cases = {
       {kCamera + " --no-such-option --out " + Q(d.Path("x")), 109, "--no-such-option"},
-      {kCamera + " --tolerance -0.1 --out " + Q(d.Path("x")), 1, "--tolerance"},
+      {kCamera + " --tolerance -0.1 --out " + Q(d.Path("x")), 2, "--tolerance"},
       {kCamera + " --tolerance nan --out " + Q(d.Path("x")), 109, "--tolerance"},
       {kCamera + " --tolerance inf --out " + Q(d.Path("x")), 109, "--tolerance"},
-      {kCamera + " --tile 0/3 --out " + Q(d.Path("x")), 1, "out of range"},
-      {kCamera + " --tile 4/3 --out " + Q(d.Path("x")), 1, "out of range"},
-      {kCamera + " --tile 1/9 --out " + Q(d.Path("x")), 1, "bands for 3 rows"},
-      {kCamera + " --tile two --out " + Q(d.Path("x")), 1, "is not K/N"},
+      {kCamera + " --tile 0/3 --out " + Q(d.Path("x")), 2, "out of range"},
+      {kCamera + " --tile 4/3 --out " + Q(d.Path("x")), 2, "out of range"},
+      {kCamera + " --tile 1/9 --out " + Q(d.Path("x")), 2, "bands for 3 rows"},
+      {kCamera + " --tile two --out " + Q(d.Path("x")), 2, "is not K/N"},
       {kCamera + " --out " + Q(d.Path("no-such-folder/x")), 1, "does not exist"},
-      {"--camera 1,1,1,1,1,0,0,0,0,60 --out " + Q(d.Path("x")), 1, "up vector is zero"},
-      {"--camera 1,1,1,1,1,0,0,0,1,60 --out " + Q(d.Path("x")), 1, "parallel"},
+      {"--camera 1,1,1,1,1,0,0,0,0,60 --out " + Q(d.Path("x")), 2, "up vector is zero"},
+      {"--camera 1,1,1,1,1,0,0,0,1,60 --out " + Q(d.Path("x")), 2, "parallel"},
       {"--camera 5,5,5,9,9,9,0,1,0,30 --out " + Q(d.Path("x")), 1, "sees no surface"},
-      {"--out " + Q(d.Path("x")), 1, "no camera"},
+      {"--out " + Q(d.Path("x")), 2, "no camera"},
   };
   for (const Case& c : cases) {
     const Result r = RunCli(d, base + c.args);

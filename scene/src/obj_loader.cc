@@ -64,6 +64,17 @@ void ForEachLine(std::string_view text, F statement) {
   }
 }
 
+// "PATH:LINE: contains a NUL byte (not a text file)" for the first NUL in `text`, else "":
+// tinyobjloader reads names as C strings, so a NUL would cut a name short for it and not for
+// the validation pass.
+std::string NulByte(const std::string& path, std::string_view text) {
+  const std::size_t at = text.find('\0');
+  if (at == std::string_view::npos) return {};
+  int line = 0;
+  ForEachLine(text.substr(0, at + 1), [&](std::string_view, int l) { line = l; });
+  return path + ":" + std::to_string(line) + ": contains a NUL byte (not a text file)";
+}
+
 // 'text' (built by appending: GCC 12 -O3 warns falsely, -Wrestrict, on "'" + std::string).
 std::string Quoted(std::string_view text) {
   std::string r(1, '\'');
@@ -280,6 +291,13 @@ class MtlReader : public tinyobj::MaterialReader {
                   std::map<std::string, int>* map, std::string* warn, std::string* err) override {
     fs::path p(name);
     if (p.is_relative()) p = dir_ / p;
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      // A folder opens as an empty stream: refuse it here, reported with its mtllib line.
+      tried_[name] = p.string();
+      folders_.insert(name);
+      return false;
+    }
     std::ifstream in(p, std::ios::binary);
     if (!in) {
       tried_[name] = p.string();
@@ -287,21 +305,36 @@ class MtlReader : public tinyobj::MaterialReader {
     }
     std::ostringstream raw;
     raw << in.rdbuf();
+    if (in.bad()) {
+      if (error_.empty()) error_ = p.string() + ": read error";
+      return false;
+    }
+    if (const std::string nul = NulByte(p.string(), raw.str()); !nul.empty()) {
+      if (error_.empty()) error_ = nul;
+      return false;
+    }
     std::string text;
     ForEachLine(raw.str(), [&](std::string_view l, int) {
       while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.remove_suffix(1);
       text.append(l);
       text += '\n';
     });
+    const std::size_t before = scanned_.size();
     ForEachLine(text, [&](std::string_view l, int line) {
       if (error_.empty()) ScanLine(p.string(), l, line);
     });
-    std::istringstream stream(text);
-    tinyobj::LoadMtl(map, materials, &stream, warn, err);
+    // A file without a newmtl (empty, or comments only: any other line before the first newmtl
+    // is an error) defines nothing; tinyobjloader would add an unnamed material for it, which no
+    // usemtl can name and the validation pass does not know.
+    if (scanned_.size() > before) {
+      std::istringstream stream(text);
+      tinyobj::LoadMtl(map, materials, &stream, warn, err);
+    }
     loaded_.insert(name);
     return true;
   }
   bool Loaded(const std::string& name) const { return loaded_.count(name) > 0; }
+  bool Folder(const std::string& name) const { return folders_.count(name) > 0; }
   std::string Tried(const std::string& name) const {
     const auto it = tried_.find(name);
     return it == tried_.end() ? name : it->second;
@@ -360,6 +393,7 @@ class MtlReader : public tinyobj::MaterialReader {
 
   fs::path dir_;
   std::set<std::string> loaded_;
+  std::set<std::string> folders_;  // names that resolved to a folder
   std::map<std::string, std::string> tried_;
   std::vector<Scanned> scanned_;
   std::string error_;
@@ -367,6 +401,10 @@ class MtlReader : public tinyobj::MaterialReader {
 
 // The whole file, without a UTF-8 byte order mark.
 std::string ReadText(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw Error(ErrorCode::kBadFile, path + ": is a folder, not an OBJ file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error(ErrorCode::kBadFile, path + ": cannot open the file (" +
@@ -378,6 +416,9 @@ std::string ReadText(const std::string& path) {
   if (in.bad()) throw Error(ErrorCode::kBadFile, path + ": read error");
   std::string text = s.str();
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  if (const std::string nul = NulByte(path, text); !nul.empty()) {
+    throw Error(ErrorCode::kBadFile, nul);
+  }
   return text;
 }
 
@@ -454,10 +495,20 @@ void CheckMaterialReferences(const std::string& path, const Scan& scan, const Mt
     bool found = false;
     for (const std::string& n : names) found = found || reader.Loaded(n);
     if (!found) {
+      // "material library 'a.mtl' not found", "... 'm.mtl' is a folder", or each name's reason.
       std::string list;
-      for (const std::string& n : names)
+      bool folder = false, all_folders = true;
+      for (const std::string& n : names) {
+        folder = folder || reader.Folder(n);
+        all_folders = all_folders && reader.Folder(n);
+      }
+      for (const std::string& n : names) {
         list += (list.empty() ? "'" : ", '") + reader.Tried(n) + "'";
-      missing(line, "material library " + list + " not found");
+        if (folder && !all_folders) list += reader.Folder(n) ? " is a folder" : " not found";
+      }
+      if (!folder) list += " not found";
+      if (all_folders) list += names.size() == 1 ? " is a folder" : " are folders";
+      missing(line, "material library " + list);
     }
     for (const std::string& n : names) libraries += (libraries.empty() ? "" : ", ") + n;
   }
@@ -528,6 +579,7 @@ Scene ReadObj(const std::string& path, const LoadOptions& options) {
 
 Scene LoadObj(const std::string& path, const LoadOptions& options) {
   Scene scene = internal::ReadObj(path, options);
+  internal::WarnIfNoFaces(scene);
   ApplyMaterialOptions(scene, options);
   return scene;
 }

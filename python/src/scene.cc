@@ -1,0 +1,400 @@
+// python/src/scene.cc — nusselt.Scene: scene::LoadScene, the exact brute-force irradiance of
+// scene::ExactScene (exact_scene.h) over arrays of points and normals, and the global pass
+// (octree/radiosity.h) with the exact gather over its octree (octree/gather.h).
+//
+// A Scene holds the scene::Scene read by LoadScene (every format LoadScene knows: OBJ/MTL today,
+// Mitsuba XML and builtin:NAME as their readers land) and, built on first use and kept, the
+// ExactScene of its direct lighting (DirectRadiosity: each face sends its emission from its
+// front). irradiance() with explicit radiosities builds a fresh ExactScene for that call.
+// Global illumination: solve() runs the coarse global pass (Octree::Build on the emission,
+// SolveRadiosity, Rebuilt on the solution) and returns a GlobalSolution holding the lit octree;
+// irradiance(direct=False) gathers over it exactly (octree::Gather, eq. 4 with the solved
+// radiosities), with the solution given or, without one, the default one (solved once, kept).
+// Queries run with the GIL released, on `threads` threads (ExactScene is immutable and
+// Irradiance thread-safe).
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/unique_ptr.h>
+#include <nanobind/stl/vector.h>
+
+#include <algorithm>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "bind.h"
+#include "nusselt/octree/gather.h"
+#include "nusselt/octree/octree.h"
+#include "nusselt/octree/radiosity.h"
+#include "nusselt/scene/exact_scene.h"
+#include "nusselt/scene/load.h"
+
+namespace nusselt::python {
+namespace {
+
+using namespace nb::literals;
+namespace sc = nusselt::scene;
+namespace oc = nusselt::octree;
+
+using F64 = nb::ndarray<nb::numpy, double>;
+using I64 = nb::ndarray<nb::numpy, std::int64_t>;
+using Bools = nb::ndarray<nb::numpy, bool>;
+// Radiosity per face: (F, 3) front only, or (F, 2, 3) front and back.
+using RadiosityArray = nb::ndarray<const double, nb::device::cpu>;
+
+// The global pass on a scene: the octree rebuilt on the solved radiosities, and the solve's
+// figures.
+struct PySolution {
+  std::shared_ptr<const oc::Octree> lit;
+  oc::OctreeParams params;
+  std::size_t patches_built = 0;  // patches of the octree built on emission (the unknowns' owners)
+  int iterations = 0;
+  double residual = 0.0;
+  bool converged = false;
+  double max_row_sum_error = 0.0;
+  std::size_t form_factor_entries = 0;
+  double seconds_form_factors = 0.0, seconds_solve = 0.0;
+};
+
+PySolution Solve(const sc::Scene& scene, const oc::OctreeParams& params,
+                 const oc::RadiosityOptions& options) {
+  const oc::Octree built = oc::Octree::Build(scene, params);
+  const oc::RadiositySolution s = oc::SolveRadiosity(built, options);
+  PySolution out;
+  out.lit = std::make_shared<const oc::Octree>(built.Rebuilt(s.radiosity));
+  out.params = params;
+  out.patches_built = built.patches().size();
+  out.iterations = s.iterations;
+  out.residual = s.residual;
+  out.converged = s.converged;
+  out.max_row_sum_error = s.max_row_sum_error;
+  out.form_factor_entries = s.form_factor_entries;
+  out.seconds_form_factors = s.seconds_form_factors;
+  out.seconds_solve = s.seconds_solve;
+  return out;
+}
+
+struct PyScene {
+  sc::Scene scene;
+  std::once_flag direct_once;
+  std::unique_ptr<sc::ExactScene> direct;
+  std::once_flag global_once;
+  std::unique_ptr<PySolution> global;  // the default solution (solve() with its defaults)
+
+  const PySolution& DefaultSolution(int threads) {
+    std::call_once(global_once, [&] {
+      oc::RadiosityOptions options;
+      options.threads = threads;
+      global = std::make_unique<PySolution>(Solve(scene, oc::OctreeParams{}, options));
+    });
+    return *global;
+  }
+
+  const sc::ExactScene& Direct() {
+    // call_once: one build even when two threads ask (the GIL is released while building).
+    std::call_once(direct_once, [this] {
+      const std::vector<sc::SideRadiosity> b = sc::DirectRadiosity(scene);
+      direct = std::make_unique<sc::ExactScene>(scene, b);
+    });
+    return *direct;
+  }
+};
+
+std::vector<sc::SideRadiosity> ReadRadiosity(const RadiosityArray& r, std::size_t faces) {
+  const bool front_only = r.ndim() == 2 && r.shape(1) == 3;
+  const bool both = r.ndim() == 3 && r.shape(1) == 2 && r.shape(2) == 3;
+  if (!front_only && !both) {
+    throw Error(ErrorCode::kPrecondition,
+                "irradiance: radiosity must have shape (F, 3) or (F, 2, 3)");
+  }
+  if (r.shape(0) != faces) {
+    throw Error(ErrorCode::kPrecondition, "irradiance: radiosity has " +
+                                              std::to_string(r.shape(0)) + " rows, the scene " +
+                                              std::to_string(faces) + " faces");
+  }
+  std::vector<sc::SideRadiosity> out(faces);
+  const double* p = r.data();
+  for (std::size_t k = 0; k < faces; ++k) {
+    for (std::size_t side = 0; side < (both ? 2u : 1u); ++side) {
+      Vec3 v;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::int64_t off = static_cast<std::int64_t>(k) * r.stride(0) +
+                                 (both ? static_cast<std::int64_t>(side) * r.stride(1) +
+                                             static_cast<std::int64_t>(c) * r.stride(2)
+                                       : static_cast<std::int64_t>(c) * r.stride(1));
+        v[static_cast<int>(c)] = p[off];
+      }
+      if (!robust::IsFinite(v)) {
+        throw Error(ErrorCode::kNonFiniteInput, "irradiance: argument radiosity, row " +
+                                                    std::to_string(k) + ": non-finite value " +
+                                                    FormatVec(v));
+      }
+      (side == 0 ? out[k].front : out[k].back) = v;
+    }
+  }
+  return out;
+}
+
+// The irradiance at every row: (H (N, 3), covered (N,), patches_projected (N,), fully_covered
+// (N,)).
+std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, const Rows& normals,
+                                            bool direct, std::optional<RadiosityArray> radiosity,
+                                            const PySolution* solution, bool cull_backfaces,
+                                            int threads) {
+  if (solution != nullptr && (direct || radiosity)) {
+    throw Error(
+        ErrorCode::kBadOption,
+        "irradiance: solution= is the global pass: it needs direct=False and no radiosity=");
+  }
+  const bool global = !direct && !radiosity;
+  if (global && cull_backfaces) {
+    throw Error(ErrorCode::kBadOption,
+                "irradiance: cull_backfaces applies to direct lighting and radiosity= only "
+                "(the gather over the octree sees both sides)");
+  }
+  if (threads < 1) {
+    throw Error(ErrorCode::kBadOption,
+                "irradiance: threads must be at least 1 (got " + std::to_string(threads) + ")");
+  }
+  const RowView vp(points, "points"), vn(normals, "normals");
+  const std::size_t n = BroadcastRows("irradiance", {&vp, &vn});
+  std::vector<sc::SideRadiosity> b;
+  if (radiosity) b = ReadRadiosity(*radiosity, self.scene.faces.size());
+
+  F64 h = NewArray<double>(n, 3);
+  F64 covered = NewArray<double>(n);
+  I64 projected = NewArray<std::int64_t>(n);
+  Bools full = NewArray<bool>(n);
+  double* ph = h.data();
+  double* pc = covered.data();
+  std::int64_t* pp = projected.data();
+  bool* pf = full.data();
+  {
+    nb::gil_scoped_release release;
+    vp.CheckFinite("irradiance");
+    vn.CheckFinite("irradiance");
+    for (std::size_t i = 0; i < vn.rows(); ++i) {
+      if (vn[i] == Vec3(0.0)) {
+        throw Error(ErrorCode::kDegenerateInput,
+                    "irradiance: argument normals, row " + std::to_string(i) + ": zero normal");
+      }
+    }
+    std::unique_ptr<sc::ExactScene> own;
+    const sc::ExactScene* es = nullptr;
+    const oc::Octree* lit = nullptr;
+    if (global) {
+      lit = (solution != nullptr ? *solution : self.DefaultSolution(threads)).lit.get();
+    } else if (radiosity) {
+      own = std::make_unique<sc::ExactScene>(self.scene, b);
+      es = own.get();
+    } else {
+      es = &self.Direct();
+    }
+    sc::IrradianceOptions options;
+    options.cull_backfaces = cull_backfaces;
+
+    // Rows [begin, end) on one thread; the first error of any thread is rethrown.
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto work = [&](std::size_t begin, std::size_t end) {
+      try {
+        for (std::size_t i = begin; i < end; ++i) {
+          auto store = [&](const auto& r) {
+            ph[3 * i] = r.H.x;
+            ph[3 * i + 1] = r.H.y;
+            ph[3 * i + 2] = r.H.z;
+            pc[i] = r.covered;
+            pp[i] = static_cast<std::int64_t>(r.patches_projected);
+            pf[i] = r.fully_covered;
+          };
+          if (lit != nullptr) {
+            store(oc::Gather(*lit, vp[i], vn[i]));
+          } else {
+            store(sc::Irradiance(*es, vp[i], vn[i], options));
+          }
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    };
+    const std::size_t t =
+        std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n, 1));
+    if (t <= 1) {
+      work(0, n);
+    } else {
+      std::vector<std::thread> pool;
+      for (std::size_t k = 0; k < t; ++k) pool.emplace_back(work, n * k / t, n * (k + 1) / t);
+      for (std::thread& th : pool) th.join();
+    }
+    if (failure) std::rethrow_exception(failure);
+  }
+  return {h, covered, projected, full};
+}
+
+std::unique_ptr<PyScene> Load(
+    const std::string& source, double planarity_tolerance, bool allow_non_planar,
+    bool allow_missing_materials, bool two_sided,
+    const std::vector<std::pair<std::string, std::vector<double>>>& emitters) {
+  sc::LoadOptions options;
+  options.planarity_tolerance = planarity_tolerance;
+  options.allow_non_planar = allow_non_planar;
+  options.allow_missing_materials = allow_missing_materials;
+  options.two_sided = two_sided;
+  for (const auto& [name, rgb] : emitters) {
+    if (rgb.size() != 3) {
+      throw Error(ErrorCode::kBadOption, "load: emitter '" + name + "' needs 3 values (RGB), got " +
+                                             std::to_string(rgb.size()));
+    }
+    options.emitters.push_back({name, Vec3(rgb[0], rgb[1], rgb[2])});
+  }
+  auto out = std::make_unique<PyScene>();
+  {
+    nb::gil_scoped_release release;
+    out->scene = sc::LoadScene(source, options);
+  }
+  return out;
+}
+
+}  // namespace
+
+void RegisterScene(nb::module_& m) {
+  nb::class_<PySolution>(m, "GlobalSolution",
+                         "The coarse global pass of a scene (octree/radiosity.h): patches and "
+                         "the energy octree (eq. 5, 6), the radiosity B_i = E_i + rho_i sum_j "
+                         "F_ij B_j solved by Gauss-Seidel, and the octree rebuilt on it. Pass it "
+                         "to Scene.irradiance(direct=False, solution=...).")
+      .def_prop_ro(
+          "patches", [](const PySolution& s) { return s.lit->patches().size(); },
+          "Patches of the lit octree (rebuilt on the solution).")
+      .def_prop_ro(
+          "patches_solved", [](const PySolution& s) { return s.patches_built; },
+          "Patches the radiosity was solved on (the octree built on emission).")
+      .def_prop_ro(
+          "leaves", [](const PySolution& s) { return s.lit->leaf_count(); },
+          "Leaf voxels of the lit octree.")
+      .def_prop_ro(
+          "depth", [](const PySolution& s) { return s.lit->depth(); },
+          "Deepest voxel level of the lit octree (root 0).")
+      .def_prop_ro(
+          "iterations", [](const PySolution& s) { return s.iterations; },
+          "Gauss-Seidel sweeps done.")
+      .def_prop_ro(
+          "residual", [](const PySolution& s) { return s.residual; },
+          "Relative residual after the last sweep.")
+      .def_prop_ro(
+          "converged", [](const PySolution& s) { return s.converged; },
+          "The residual reached the tolerance within max_iterations.")
+      .def_prop_ro(
+          "max_row_sum_error", [](const PySolution& s) { return s.max_row_sum_error; },
+          "max_i |sum_j F_ij - 1| (meaningful in closed scenes only).")
+      .def_prop_ro(
+          "form_factor_entries", [](const PySolution& s) { return s.form_factor_entries; },
+          "Non-zero form factors F_ij.")
+      .def_prop_ro(
+          "seconds",
+          [](const PySolution& s) {
+            return std::make_pair(s.seconds_form_factors, s.seconds_solve);
+          },
+          "(form factors, solve) wall times in seconds.")
+      .def(
+          "patch_radiosity",
+          [](const PySolution& s) {
+            const auto& p = s.lit->patches();
+            nb::ndarray<nb::numpy, double> out = NewArray<double>(p.size(), 6);
+            for (std::size_t i = 0; i < p.size(); ++i) {
+              const Vec3 f = p[i].radiosity.front, b = p[i].radiosity.back;
+              double* r = out.data() + 6 * i;
+              for (int c = 0; c < 3; ++c) {
+                r[c] = f[c];
+                r[3 + c] = b[c];
+              }
+            }
+            return out;
+          },
+          "(P, 6): front RGB and back RGB radiosity of every patch of the lit octree.");
+  nb::class_<PyScene>(m, "Scene",
+                      "A scene read by nusselt.load (scene/scene.h): planar faces, "
+                      "counter-clockwise seen from the front, with materials (diffuse "
+                      "reflectance, emission from the front side, sidedness).")
+      .def_prop_ro(
+          "source", [](const PyScene& s) { return s.scene.source; },
+          "The source as given to load (a path or builtin:NAME).")
+      .def_prop_ro(
+          "face_count", [](const PyScene& s) { return s.scene.faces.size(); },
+          "The number of faces.")
+      .def_prop_ro(
+          "emitter_count", [](const PyScene& s) { return s.scene.EmitterCount(); },
+          "The number of faces with a non-zero emission in some channel.")
+      .def_prop_ro(
+          "material_names",
+          [](const PyScene& s) {
+            std::vector<std::string> out;
+            for (const sc::Material& mat : s.scene.materials) out.push_back(mat.name);
+            return out;
+          },
+          "The materials' names, in the scene's order.")
+      .def_prop_ro(
+          "warnings", [](const PyScene& s) { return s.scene.warnings; },
+          "The readers' warnings (\"FILE:LINE: ...\"); they never change the geometry.")
+      .def(
+          "face",
+          [](const PyScene& s, std::size_t k) {
+            if (k >= s.scene.faces.size()) {
+              throw Error(ErrorCode::kPrecondition,
+                          "face: index " + std::to_string(k) + " out of range (" +
+                              std::to_string(s.scene.faces.size()) + " faces)");
+            }
+            const sc::Face& f = s.scene.faces[k];
+            F64 out = NewArray<double>(f.vertices.size(), 3);
+            for (std::size_t i = 0; i < f.vertices.size(); ++i) {
+              for (int c = 0; c < 3; ++c)
+                out.data()[3 * i + static_cast<std::size_t>(c)] = f.vertices[i][c];
+            }
+            return out;
+          },
+          "k"_a, "The vertices of face k as a (m, 3) array, counter-clockwise seen from its front.")
+      .def(
+          "face_emission",
+          [](const PyScene& s) {
+            F64 out = NewArray<double>(s.scene.faces.size(), 3);
+            for (std::size_t k = 0; k < s.scene.faces.size(); ++k) {
+              const Vec3 e = s.scene.Emission(s.scene.faces[k]);
+              for (int c = 0; c < 3; ++c) out.data()[3 * k + static_cast<std::size_t>(c)] = e[c];
+            }
+            return out;
+          },
+          "The emission E of every face's front side, (F, 3) (W m^-2; 0 without a material).")
+      .def(
+          "_solve",
+          [](PyScene& self, double max_patch_size, double energy_threshold, int max_level,
+             int threads, double tolerance, int max_iterations) {
+            oc::OctreeParams params;
+            params.max_patch_size = max_patch_size;
+            params.energy_threshold = energy_threshold;
+            params.max_level = max_level;
+            oc::RadiosityOptions options;
+            options.threads = threads;
+            options.tolerance = tolerance;
+            options.max_iterations = max_iterations;
+            nb::gil_scoped_release release;
+            return Solve(self.scene, params, options);
+          },
+          "max_patch_size"_a, "energy_threshold"_a, "max_level"_a, "threads"_a, "tolerance"_a,
+          "max_iterations"_a, "The global pass; see nusselt.Scene.solve.")
+      .def("_irradiance", &Irradiance, "points"_a, "normals"_a, "direct"_a = true,
+           "radiosity"_a = nb::none(), "solution"_a = nb::none(), "cull_backfaces"_a = false,
+           "threads"_a = 1,
+           "Exact irradiance rows (H, covered, patches_projected, fully_covered); see "
+           "nusselt.Scene.irradiance.");
+  m.def("_load", &Load, "source"_a, "planarity_tolerance"_a, "allow_non_planar"_a,
+        "allow_missing_materials"_a, "two_sided"_a, "emitters"_a,
+        "scene::LoadScene with its options; see nusselt.load.");
+}
+
+}  // namespace nusselt::python

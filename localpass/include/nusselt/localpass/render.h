@@ -20,8 +20,8 @@
 //
 // A Gather computes H(x) for (x, N) and the statistics of how it did it. The implementations:
 // BruteForceGather (below; scene::ExactScene over the scene's faces or the octree's patches, the
-// reference), and in octree_gather.h the exact pass over the octree (paper fig. 4) and the
-// error-bounded pass (fig. 6, bounded_gather.h). The frame does not know which one it runs.
+// reference), and in bounded_gather.h the exact pass over the octree (paper fig. 4, OctreeGather)
+// and the error-bounded pass (fig. 6, bounded_gather.h). The frame does not know which one it runs.
 //
 // ## Samples, threads and tiles
 //

@@ -1,17 +1,44 @@
 #!/usr/bin/env bash
-# scripts/demo.sh — the main job: set up, build and run the nusselt demo.
+# scripts/demo.sh — the main job: set up, build, and render the built-in living room.
 #
-#   scripts/demo.sh [nusselt demo options...]     e.g. scripts/demo.sh --out /tmp --json
+#   scripts/demo.sh [--out DIR] [--width W] [--height H] [--threads N]
+#   scripts/demo.sh orient [nusselt demo options...]   the floating-point robustness demo
 #
 # 1. installs missing Debian 12 packages (scripts/deps.sh build; as root, else it says what to run),
 # 2. configures the `release` preset (build/release) and builds only the `nusselt` executable,
-# 3. runs `build/release/localpass/nusselt demo` in the current directory, so demo-orient.png lands
-#    there unless --out DIR is given.
+# 3. renders builtin:living-room into DIR (default ./nusselt-demo):
+#    - `nusselt radiosity` — the coarse global pass over the octree's patches (DIR/solution.json,
+#      and DIR/radiosity.png, a flat-shaded preview of the patch solution);
+#    - `nusselt render --tolerance 0` — the exact local pass (paper fig. 4): DIR/exact.*;
+#    - `nusselt render --tolerance 0.2 --bound conservative --stop guaranteed` — the
+#      error-bounded pass (fig. 6) whose error is at most 0.2 / 2 of H at every pixel: DIR/tol.*;
+#    and prints the figures of both passes (from DIR/exact.json and DIR/tol.json) and the largest
+#    relative difference between the two images.
+#    The default 96 x 72 takes a few minutes on 2 cores (Release): most of it the exact pass.
 # NUSSELT_JOBS sets the build parallelism (default: the number of cores).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${NUSSELT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+mode=render
+if [[ "${1:-}" == orient ]]; then
+  mode=orient
+  shift
+fi
+out=nusselt-demo width=96 height=72 threads="$jobs"
+if [[ $mode == render ]]; then
+  while [[ $# -gt 0 ]]; do
+    case "$1" in
+      --out) out="$2"; shift 2 ;;
+      --width) width="$2"; shift 2 ;;
+      --height) height="$2"; shift 2 ;;
+      --threads) threads="$2"; shift 2 ;;
+      -h | --help) sed -n '2,20p' "$0"; exit 0 ;;
+      *) echo "demo.sh: unknown argument '$1' (see scripts/demo.sh --help)" >&2; exit 2 ;;
+    esac
+  done
+fi
 
 echo "==> deps (build profile)"
 bash "$root/scripts/deps.sh" build
@@ -24,6 +51,44 @@ echo "==> configure (preset release)"
 
 echo "==> build (target nusselt, -j$jobs)"
 (cd "$root" && cmake --build --preset release --target nusselt --parallel "$jobs")
+nusselt="$root/build/release/localpass/nusselt"
 
-echo "==> run: nusselt demo $*"
-exec "$root/build/release/localpass/nusselt" demo "$@"
+if [[ $mode == orient ]]; then
+  echo "==> run: nusselt demo $*"
+  exec "$nusselt" demo "$@"
+fi
+
+mkdir -p "$out"
+echo "==> global pass: nusselt radiosity --builtin living-room"
+"$nusselt" radiosity --builtin living-room --threads "$threads" --out "$out/solution.json" \
+  --preview "$out/radiosity.png"
+common=(--builtin living-room --solution "$out/solution.json" --width "$width" --height "$height"
+  --threads "$threads")
+echo "==> exact local pass: nusselt render --tolerance 0 (${width} x ${height})"
+"$nusselt" render "${common[@]}" --tolerance 0 --out "$out/exact"
+echo "==> error-bounded local pass: nusselt render --tolerance 0.2 --bound conservative --stop guaranteed"
+"$nusselt" render "${common[@]}" --tolerance 0.2 --bound conservative --stop guaranteed \
+  --out "$out/tol"
+
+echo "==> figures"
+python3 - "$out" <<'PY'
+import json, struct, sys
+out = sys.argv[1]
+def pfm(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    parts = data.split(b"\n", 3)
+    w, h = map(int, parts[1].split())
+    return struct.unpack("<%df" % (3 * w * h), parts[3][: 12 * w * h])
+for name in ("exact", "tol"):
+    s = json.load(open(f"{out}/{name}.json"))
+    keys = ("width", "height", "patches", "seconds", "seconds_per_pixel", "patches_projected_mean",
+            "patches_projected_max", "fully_covered_fraction", "bound_tightness", "bound_violations")
+    print(f"{name:5s} " + ", ".join(f"{k} {s[k]:.4g}" if isinstance(s.get(k), float) else f"{k} {s.get(k)}"
+                                   for k in keys if k in s))
+e, t = pfm(f"{out}/exact.pfm"), pfm(f"{out}/tol.pfm")
+rel = [abs(b - a) / a for a, b in zip(e, t) if a > 0]
+print(f"tolerance 0.2 vs exact: max relative difference {max(rel):.4f}, mean {sum(rel) / len(rel):.4f} "
+      f"over {len(rel)} pixel channels")
+PY
+echo "==> images: $out/exact.png $out/tol.png $out/exact.patches.png $out/tol.patches.png $out/radiosity.png"

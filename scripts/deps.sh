@@ -5,7 +5,8 @@
 #
 # Profiles:
 #   build  compiler, CMake, Ninja and the libraries of the core and the nusselt CLI
-#   tests  build + GoogleTest, CGAL, MPFR, Google Benchmark (verify/ and bench/)
+#   tests  build + GoogleTest, CGAL, MPFR, Google Benchmark (verify/ and bench/), and matplotlib
+#          and NumPy for /usr/bin/python3 (the plots of `nusselt-bench curves`, scripts/report.sh)
 #   fuzz   tests + clang and its runtime libraries (libFuzzer, ASan, UBSan) for the harnesses
 #
 # Checks each package with `dpkg -s`. When everything is installed it prints nothing and exits 0.
@@ -16,7 +17,8 @@ set -euo pipefail
 
 build_pkgs=(cmake ninja-build g++ pkg-config libgmp-dev libglm-dev libcli11-dev nlohmann-json3-dev
   libtinyobjloader-dev libpugixml-dev libpng-dev)
-tests_pkgs=(googletest libgtest-dev libcgal-dev libmpfr-dev libbenchmark-dev)
+tests_pkgs=(googletest libgtest-dev libcgal-dev libmpfr-dev libbenchmark-dev python3-matplotlib
+  python3-numpy)
 fuzz_pkgs=(clang libclang-rt-14-dev)
 
 usage() {

@@ -21,11 +21,18 @@
 // All standard Google Benchmark flags work (--benchmark_filter, --benchmark_format=json,
 // --benchmark_repetitions, --benchmark_min_time, --benchmark_out, ...).
 // bench/report_predicates.py reads the JSON and checks the ratios issue #2 asks for.
+//
+// `nusselt-bench curves ...` runs the tolerance-curve study instead (curves/curves_command.h);
+// it ends with a short run of these benchmarks (RunMicroBenchmarks) whose JSON it keeps.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "bench_common.h"
+#include "curves/curves_command.h"
+#include "nusselt/robust/error.h"
 
 #ifndef NUSSELT_BENCH_BUILD
 #define NUSSELT_BENCH_BUILD "unknown"
@@ -43,10 +50,15 @@ void SetStageShares(benchmark::State& state, const robust::StageCounts& counts) 
   state.counters["share_gmp"] = static_cast<double>(counts.gmp) / total;
 }
 
-}  // namespace nusselt::bench
+namespace {
 
-int main(int argc, char** argv) {
-  using namespace nusselt::bench;
+class QuietReporter final : public benchmark::BenchmarkReporter {
+ public:
+  bool ReportContext(const Context&) override { return true; }
+  void ReportRuns(const std::vector<Run>&) override {}
+};
+
+void RegisterAll() {
   RegisterOrientBenchmarks();
   RegisterPlaneSideBenchmarks();
   RegisterImplicitSideBenchmarks();
@@ -54,12 +66,67 @@ int main(int argc, char** argv) {
   RegisterClipBenchmarks();
   RegisterIrradianceBenchmarks();
   RegisterPolygonBspBenchmarks();
+}
 
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+void AddContext() {
   benchmark::AddCustomContext("nusselt_seed", std::to_string(kSeed));
   benchmark::AddCustomContext("nusselt_cases", std::to_string(kCases));
   benchmark::AddCustomContext("nusselt_build", NUSSELT_BENCH_BUILD);
+}
+
+// The micro-benchmark summary of the curves report: every predicate's filtered and exact stage
+// against CGAL's on random (R) and degenerate (D) inputs, and the clipper against Nef_S2, briefly
+// (0.05 s per benchmark; quick: only R and the 4-gons, 0.01 s), as JSON into json_path.
+int RunMicroBenchmarks(const std::string& json_path, bool quick) {
+  std::vector<std::string> args = {
+      "nusselt-bench",
+      quick ? "--benchmark_filter=^(orient|plane_side|implicit_side|compare_along_arc)/"
+              "(filtered|cgal_epeck)/R$|^clip_intersection/.*/4$"
+            : "--benchmark_filter=^(orient|plane_side|implicit_side|compare_along_arc)/"
+              "(naive|filtered|exact|cgal_epeck|cgal_epick)/(R|D)$|^clip_intersection/",
+      quick ? "--benchmark_min_time=0.01" : "--benchmark_min_time=0.05",
+      "--benchmark_out=" + json_path, "--benchmark_out_format=json"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  int argc = static_cast<int>(argv.size());
+  RegisterAll();
+  benchmark::Initialize(&argc, argv.data());
+  AddContext();
+  // The console copy goes nowhere: the curves command prints its own summary; the JSON file
+  // reporter of --benchmark_out writes the results.
+  QuietReporter quiet;
+  const std::size_t ran = benchmark::RunSpecifiedBenchmarks(&quiet);
+  benchmark::Shutdown();
+  return ran > 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace nusselt::bench
+
+int main(int argc, char** argv) {
+  using namespace nusselt::bench;
+  if (argc > 1 && std::string(argv[1]) == "curves") {
+    CurvesOptions o;
+    const int parsed = ParseCurvesArgs(argc - 1, argv + 1, &o);
+    if (parsed >= 0) return parsed;
+    for (int i = 0; i < argc; ++i) {
+      if (i > 0) o.command_line.push_back(' ');
+      o.command_line.append(argv[i]);
+    }
+    o.run_microbench = RunMicroBenchmarks;
+    try {
+      return RunCurves(o);
+    } catch (const std::exception& e) {
+      // nusselt::Error's message starts with its code name ("bad-file: ...").
+      std::fprintf(stderr, "nusselt-bench: error: %s\n", e.what());
+      return 1;
+    }
+  }
+  RegisterAll();
+
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  AddContext();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

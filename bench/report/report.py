@@ -172,10 +172,16 @@ def equal_time(t):
         return None
     ref = min(g, key=lambda r: abs(r["tolerance"] - 0.2))
     T, E = ref["seconds"], ref["max_rel_error"]
-    mc_err, how_t = loglog_interp([r["seconds"] for r in mc], [r["max_rel_error"] for r in mc], T)
-    mc_mean, _ = loglog_interp([r["seconds"] for r in mc],
-                               [max(r["mean_rel_error"], 1e-300) for r in mc], T)
-    res = {"tolerance": ref["tolerance"], "seconds": T, "max_error": E,
+    # Monte Carlo's time is linear in N (one ray cast per sample): seconds = c N, c fitted over all
+    # runs (robust to the timing noise of short runs); its error at time T is its error at
+    # N_T = T / c, interpolated (or extrapolated by the power law) over the ray counts.
+    c = sum(r["seconds"] for r in mc) / sum(r["parameter"] for r in mc)
+    n_t = T / c
+    mc_err, how_t = loglog_interp([r["parameter"] for r in mc], [r["max_rel_error"] for r in mc],
+                                  n_t)
+    mc_mean, _ = loglog_interp([r["parameter"] for r in mc],
+                               [max(r["mean_rel_error"], 1e-300) for r in mc], n_t)
+    res = {"tolerance": ref["tolerance"], "seconds": T, "max_error": E, "n_at_time": n_t,
            "mean_error": ref["mean_rel_error"], "mc_max_error": mc_err, "mc_mean_error": mc_mean,
            "time_how": how_t, "mc": mc}
     res["ratio"] = mc_err / E if E > 0 else math.inf
@@ -202,8 +208,6 @@ def equal_time(t):
                         f"largest N measured ({int(ns[-1])})")
     else:
         res["n_needed"], res["n_how"] = math.inf, "Monte Carlo's max error does not fall with N"
-    # Monte Carlo's time at that N (time is linear in N: fit seconds = c N).
-    c = sum(r["seconds"] for r in mc) / sum(r["parameter"] for r in mc)
     res["n_seconds"] = c * res["n_needed"] if math.isfinite(res["n_needed"]) else math.inf
     return res
 
@@ -439,8 +443,6 @@ def report(d, t, checks):
              "front-to-back order and the covered-voxel skip already leave most patches out, so "
              "the fraction the error-bounded pass saves is relative to that, not to the whole "
              "scene.\n")
-    for n, ok, v in checks:
-        pass
     g = rows_of(curves, GUARANTEED)
     if g:
         worst = max(g, key=lambda r: r["max_rel_error"] / r["tolerance"] if r["tolerance"] > 0
@@ -496,14 +498,16 @@ def report(d, t, checks):
         L.append(f"\nAt the wall time of conservative:guaranteed at tolerance {eq['tolerance']:g} "
                  f"({eq['seconds']:.2f} s) its max error is {pct(eq['max_error'])} (mean "
                  f"{pct(eq['mean_error'])}); Monte Carlo's at the same time is "
-                 f"{pct(eq['mc_max_error'])} (mean {pct(eq['mc_mean_error'])}, "
-                 f"{eq['time_how']} in log-log between its runs): **Monte Carlo's max error is "
+                 f"{pct(eq['mc_max_error'])} (mean {pct(eq['mc_mean_error'])}; in that time it casts "
+                 f"about {eq['n_at_time']:,.0f} rays per pixel at the measured "
+                 f"{eq['seconds'] / eq['n_at_time']:.3g} s of frame time per ray per pixel, "
+                 f"its error there {eq['time_how']} in log-log over its ray counts): "
+                 f"**Monte Carlo's max error is "
                  f"{eq['ratio']:.3g} times the error-bounded pass's**. Monte Carlo's max error "
                  f"falls as N^{eq['mc_slope']:.2f} (the standard error of a mean falls as "
-                 f"N^-0.5); to reach {pct(eq['max_error'])} it needs {n_txt}. The max error "
-                 f"is the statistic that matters here: it is what the tolerance guarantees, and "
-                 f"the pixels where Monte Carlo is worst are those lit by small bright emitters "
-                 f"that few rays find.\n")
+                 f"N^-0.5); to reach {pct(eq['max_error'])} it needs {n_txt}. The issue asks "
+                 f"for the error-bounded pass to have the lower max error at equal time: "
+                 f"{'it does' if eq['ratio'] > 1 else '**it does NOT** on this run'}.\n")
     L.append("Error maps at the tolerance nearest 0.2 (per-pixel relative error, heat map with "
              "its colour bar):\n")
     for name in sorted(os.listdir(os.path.join(d, "error_maps"))):
@@ -519,7 +523,7 @@ def report(d, t, checks):
                    [[k, f"{v['n']:,}", f"{v['mean']:.3g}", f"{v['median']:.3g}",
                      f"{v['max']:.3g}", f"{v['over']:,}"] for k, v in bs.items()]))
     st = run["bound_study"]
-    L.append(f"\nMeasured at {st['points']:,} points (every {st['stride']}th pixel), over every "
+    L.append(f"\nMeasured at {st['points']:,} points (pixel stride {st['stride']}), over every "
              "leaf the exact pass projected there: contributed = the leaf's true occluded "
              "contribution C(x, v), bound = octree::VoxelBound of each kind.\n")
     if "eq7" in bs:

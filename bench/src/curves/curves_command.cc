@@ -298,9 +298,9 @@ int ParseCurvesArgs(int argc, char** argv, CurvesOptions* o) {
   std::string tolerances, methods, rays;
   app.add_option("scene", o->scene, "Scene file (OBJ); default: --builtin living-room");
   app.add_option("--builtin", o->builtin, "Built-in scene NAME (living-room)");
-  app.add_option("--width", o->width, "Image width in pixels (default 160; --quick 40)")
+  app.add_option("--width", o->width, "Image width in pixels (default 160; --quick 20)")
       ->check(CLI::Range(1, 8192));
-  app.add_option("--height", o->height, "Image height in pixels (default 120; --quick 30)")
+  app.add_option("--height", o->height, "Image height in pixels (default 120; --quick 15)")
       ->check(CLI::Range(1, 8192));
   app.add_option("--tolerances", tolerances,
                  "Comma-separated tolerances (default 0.01,0.02,0.05,0.1,0.2,0.3,0.5)");
@@ -350,10 +350,10 @@ int ParseCurvesArgs(int argc, char** argv, CurvesOptions* o) {
 int RunCurves(const CurvesOptions& opt) {
   const Clock::time_point run_start = Clock::now();
   CurvesOptions o = opt;
-  if (o.width == 0) o.width = o.quick ? 40 : 160;
-  if (o.height == 0) o.height = o.quick ? 30 : 120;
+  if (o.width == 0) o.width = o.quick ? 20 : 160;
+  if (o.height == 0) o.height = o.quick ? 15 : 120;
   if (o.tolerances.empty()) {
-    o.tolerances = o.quick ? std::vector<double>{0.05, 0.2, 0.5}
+    o.tolerances = o.quick ? std::vector<double>{0.1, 0.2, 0.5}
                            : std::vector<double>{0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5};
   }
   if (o.methods.empty()) {
@@ -361,7 +361,7 @@ int RunCurves(const CurvesOptions& opt) {
   }
   if (o.mc_rays.empty()) {
     o.mc_rays =
-        o.quick ? std::vector<int>{4, 16, 64, 256} : std::vector<int>{4, 16, 64, 256, 1024, 4096};
+        o.quick ? std::vector<int>{4, 16, 64} : std::vector<int>{4, 16, 64, 256, 1024, 4096};
   }
   const int threads = o.threads > 0
                           ? o.threads
@@ -386,8 +386,8 @@ int RunCurves(const CurvesOptions& opt) {
   const std::vector<double> scaling_sizes = o.quick
                                                 ? std::vector<double>{2.0 * size, size}
                                                 : std::vector<double>{2.0 * size, size, 0.5 * size};
-  const int scaling_w = o.quick ? 8 : 32, scaling_h = o.quick ? 6 : 24;
-  const int stride = o.quick ? 7 : 37;  // bound study: every stride-th pixel (odd: not one column)
+  const int scaling_w = o.quick ? 6 : 32, scaling_h = o.quick ? 4 : 24;
+  const int stride = o.quick ? 3 : 37;  // bound study: every stride-th pixel (odd: not one column)
 
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(o.out) / "error_maps", ec);

@@ -39,8 +39,8 @@
 //                              --no-report, or when /usr/bin/python3 cannot run it: then the
 //                              command says so and exits 1)
 //
-// --quick: 40 x 30 pixels, twice the default patch size (fewer patches: the global pass dominates
-// small runs), tolerances 0.05,0.2,0.5, rays 4,16,64,256, a sparser bound study and a scaling
+// --quick: 20 x 15 pixels, twice the default patch size (fewer patches: the global pass dominates
+// small runs), tolerances 0.1,0.2,0.5, rays 4,16,64, a sparser bound study and a scaling
 // study of two sizes, for CI (under 3 minutes on 2 cores). Options given explicitly win.
 //
 // Exit status: 0 done; 1 bad input (unreadable scene, output folder not writable) or the report
@@ -57,10 +57,10 @@ namespace nusselt::bench {
 struct CurvesOptions {
   std::string scene;                 // a scene file for scene::LoadScene; empty: --builtin
   std::string builtin;               // --builtin NAME (default living-room when no SCENE)
-  int width = 0, height = 0;         // 0: 160 x 120 (quick: 40 x 30)
-  std::vector<double> tolerances;    // empty: the defaults above (quick: 0.05, 0.2, 0.5)
+  int width = 0, height = 0;         // 0: 160 x 120 (quick: 20 x 15)
+  std::vector<double> tolerances;    // empty: the defaults above (quick: 0.1, 0.2, 0.5)
   std::vector<std::string> methods;  // BOUND:STOP; empty: the four above
-  std::vector<int> mc_rays;          // squares; empty: 4 ... 4096 (quick: 4 ... 256)
+  std::vector<int> mc_rays;          // squares; empty: 4 ... 4096 (quick: 4, 16, 64)
   double max_patch_size = 0.0;       // 0: OctreeParams' default (quick: twice that)
   int threads = 0;                   // 0: std::thread::hardware_concurrency()
   std::string out;                   // DIR

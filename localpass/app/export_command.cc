@@ -1,6 +1,8 @@
 // localpass/app/export_command.cc
 #include "export_command.h"
 
+#include "files.h"
+
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -48,6 +50,7 @@ CLI::App* AddExportCommand(CLI::App* app, ExportCommandOptions* options) {
 }
 
 int RunExport(const ExportCommandOptions& options) {
+  CheckOutputDir(options.out);  // before the work: a file at DIR, a folder that cannot be made
   const scene::Scene scene = LoadSceneFromArguments(options.scene_args);
   scene::ExportOptions o;
   o.name = options.name.empty() ? DefaultName(options.scene_args) : options.name;

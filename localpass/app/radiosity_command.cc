@@ -1,6 +1,10 @@
 // localpass/app/radiosity_command.cc — `nusselt radiosity` (info_command.h).
 #include "radiosity_command.h"
 
+#include <filesystem>
+
+#include "files.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -113,7 +117,15 @@ void WritePreview(const scene::Scene& s, const octree::Octree& lit, const std::s
 
 int RunRadiosity(const RadiosityCommandOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Outputs are checked before the work (files.h): their folders are created, and a folder or
+  // device already at an output's name is an error.
+  for (const std::string& out : {options.out, options.preview}) {
+    if (out.empty()) continue;
+    CheckOutputDir(std::filesystem::path(out).parent_path().string());
+    CheckOutputFile(out);
+  }
   const scene::Scene s = LoadSceneArgs(options.scene);
+  scene::RequireFaces(s, "nusselt radiosity");
   const octree::Octree built = octree::Octree::Build(s, options.scene.params);
   octree::RadiosityOptions ro;
   ro.threads = options.threads;

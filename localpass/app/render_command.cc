@@ -1,6 +1,8 @@
 // localpass/app/render_command.cc — `nusselt render` and `nusselt merge` (render_command.h).
 #include "render_command.h"
 
+#include "files.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -75,11 +77,18 @@ void CheckOutputFolder(const std::string& prefix) {
   if (prefix.empty()) BadOption("--out: the output prefix is empty");
   const std::filesystem::path p(prefix);
   const std::filesystem::path folder = p.has_parent_path() ? p.parent_path() : ".";
+  if (p.has_filename() == false) BadOption("--out: '" + prefix + "' names a folder, not a prefix");
+  // The folder must exist (a prefix does not create folders), be a folder and be writable; each
+  // output name that is already there must be ours to replace (files.h's policy).
   std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec)) {
+  if (!std::filesystem::exists(folder, ec)) {
     BadFile(prefix, "the output folder '" + folder.string() + "' does not exist");
   }
-  if (p.has_filename() == false) BadOption("--out: '" + prefix + "' names a folder, not a prefix");
+  CheckOutputDir(folder.string());
+  for (const char* suffix :
+       {".png", ".pfm", ".irradiance.pfm", ".patches.png", ".json", ".points.json"}) {
+    CheckOutputFile(prefix + suffix);
+  }
 }
 
 // A progress bar with ETA on stderr (only when it is a terminal).
@@ -276,6 +285,7 @@ int RunRender(const RenderCommandOptions& o) {
   CheckOutputFolder(o.out);
 
   const auto scene = std::make_shared<const scene::Scene>(LoadSceneFromArguments(o.scene_args));
+  scene::RequireFaces(*scene, "nusselt render");
   scene::Camera cam;
   if (!o.camera.empty()) {
     cam = cam_override;

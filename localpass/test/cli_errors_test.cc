@@ -4,7 +4,8 @@
 // message matching the row's regex (naming the file, the line where there is one, and the
 // reason). Every failing row must also:
 //   - print nothing on stdout (nothing that looks like a result);
-//   - print its message in the project's form, "nusselt: error: CODE: ...", never CLI11's own text
+//   - print its message in the project's form, "nusselt: error: CODE: ..." (after the loader's
+//     "nusselt: warning: ..." lines, if any), never CLI11's own text
 //     ("Run with --help") or an "internal" error;
 //   - leave the fixture folder exactly as it was (no partial output, no temporary left behind).
 //
@@ -148,6 +149,41 @@ const Row kRows[] = {
     {"radiosity_missing_out", "radiosity @D@/tri.obj", 2,
      R"(^nusselt: error: bad-option: --out is required\nusage: nusselt radiosity \(SCENE \| --builtin NAME\) --out SOLUTION\.json \[OPTIONS\]\n)"},
 
+    {"radiosity_no_faces", "radiosity @D@/empty.obj --out @D@/s.json", 1,
+     R"(@D@/empty\.obj: no faces \(nusselt radiosity needs at least one\))"},
+    {"radiosity_out_is_a_folder", "radiosity @D@/tri.obj --out @D@/folder", 1,
+     R"(^nusselt: error: bad-file: @D@/folder: is a folder, not replaced\n$)"},
+    {"radiosity_out_below_a_file", "radiosity @D@/tri.obj --out @D@/file.txt/s.json", 1,
+     R"(^nusselt: error: bad-file: @D@/file\.txt: is a file, not a folder\n$)"},
+
+    // render, merge (render_command.h).
+    {"render_missing_out", "render @D@/tri.obj", 2,
+     R"(^nusselt: error: bad-option: --out is required\nusage: nusselt render \(SCENE \| --builtin NAME\) --out PREFIX \[OPTIONS\])"},
+    {"render_out_folder_missing", "render @D@/tri.obj --out @D@/gone/r", 1,
+     R"(^nusselt: error: bad-file: @D@/gone/r: the output folder '@D@/gone' does not exist\n$)"},
+    {"render_out_below_a_file", "render @D@/tri.obj --out @D@/file.txt/r", 1,
+     R"(^nusselt: error: bad-file: @D@/file\.txt: is a file, not a folder\n$)"},
+    {"render_output_is_a_folder", "render @D@/tri.obj --out @D@/occupied/demo-orient", 1,
+     R"(^nusselt: error: bad-file: @D@/occupied/demo-orient\.png: is a folder, not replaced\n$)"},
+    {"render_no_faces", "render @D@/empty.obj --out @D@/r", 1,
+     R"(@D@/empty\.obj: no faces \(nusselt render needs at least one\))"},
+    {"render_scene_folder", "render @D@/folder.obj --out @D@/r", 1,
+     R"(^nusselt: error: bad-file: @D@/folder\.obj: is a folder, not an OBJ file)"},
+    {"render_bad_tolerance", "render @D@/tri.obj --out @D@/r --tolerance -1", 2,
+     R"(bad-option: --tolerance must be finite and >= 0\nusage: nusselt render)"},
+    {"render_tile_out_of_range", "render @D@/tri.obj --out @D@/r --tile 4/3", 2,
+     R"(bad-option: --tile: 4/3 is out of range)"},
+    {"render_zero_up", "render @D@/tri.obj --out @D@/r --camera 0,0,0,0,0,1,0,0,0,45", 2,
+     R"(bad-option: camera: the up vector is zero\nusage: nusselt render)"},
+    {"merge_tile_missing", "merge @D@/missing.tile1of2.json", 1,
+     R"(^nusselt: error: bad-file: @D@/missing\.tile1of2\.json: cannot open the tile file)"},
+    {"merge_not_a_tile", "merge @D@/file.txt", 1,
+     R"(^nusselt: error: bad-file: @D@/file\.txt: not a tile file \(invalid JSON\))"},
+
+    // export --out.
+    {"export_out_is_a_file", "export @D@/tri.obj --out @D@/file.txt", 1,
+     R"(^nusselt: error: bad-file: @D@/file\.txt: is a file, not a folder\n$)"},
+
     // demo --out.
     {"demo_out_is_a_file", "demo --out @D@/file.txt", 1,
      R"(^nusselt: error: bad-file: @D@/file\.txt: is a file, not a folder\n$)"},
@@ -279,7 +315,10 @@ TEST_P(CliTable, Row) {
   EXPECT_EQ(r.err.find("internal"), std::string::npos) << shown;
   if (row.status != 0) {
     EXPECT_EQ(r.out, "") << "a failed command printed on stdout\n" << shown;
-    EXPECT_EQ(r.err.rfind("nusselt: error: ", 0), 0u) << shown;
+    // The error comes first, or after the loader's warnings ("nusselt: warning: ..." lines).
+    std::size_t at = 0;
+    while (r.err.compare(at, 17, "nusselt: warning:") == 0) at = r.err.find('\n', at) + 1;
+    EXPECT_EQ(r.err.compare(at, 16, "nusselt: error: "), 0) << shown;
     EXPECT_EQ(r.err.find("Run with --help"), std::string::npos) << shown;
     EXPECT_EQ(Listing(d), before) << "a failed command changed the fixture folder\n" << shown;
   }

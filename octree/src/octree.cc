@@ -176,21 +176,28 @@ class OctreeBuilder {
       }
     }
     if (sc.faces.empty() || !(lo.x <= hi.x)) lo = hi = Vec3(0.0);
-    const double extent = std::max(
-        {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, std::numeric_limits<double>::min() * 0x1p60});
-    int e = std::ilogb(extent);
-    if (std::ldexp(1.0, e) < extent) ++e;
-    double size = std::ldexp(1.0, e);
+    // Patch lattice spacing s: the largest power of two <= max_patch_size / sqrt(3), not finer
+    // than the coordinates allow (a lattice plane must be an exact double).
+    const double target = params_.max_patch_size / std::sqrt(3.0);
+    int es = std::ilogb(target);
+    double s = std::ldexp(1.0, es);
+    if (s > target) s = std::ldexp(1.0, es - 1);
+    s = std::max(
+        s, std::ldexp(std::max(max_abs, std::numeric_limits<double>::min() * 0x1p60), -52 + 20));
+    // The root cube: origin o = floor(lo / s) * s per axis (a multiple of s, so every lattice
+    // plane o + i s and every voxel plane o + j S / 2^l is a multiple of a power of two and
+    // exact while the check below holds), S the smallest power of two with o + S >= hi on every
+    // axis. (An origin that is a multiple of S itself cannot work for a scene on both sides of a
+    // coordinate plane through 0: such a cube ends at 0.)
     Vec3 origin;
-    for (int k = 0; k < 3; ++k) origin[k] = std::floor(lo[k] / size) * size;
-    // lo + size may not reach hi after flooring the origin: double the cube (its origin stays a
-    // multiple of the new size after re-flooring) until it does.
-    for (int guard = 0; guard < 4; ++guard) {
-      bool ok = true;
-      for (int k = 0; k < 3; ++k) ok &= origin[k] + size >= hi[k];
-      if (ok) break;
-      size *= 2;
-      for (int k = 0; k < 3; ++k) origin[k] = std::floor(lo[k] / size) * size;
+    for (int k = 0; k < 3; ++k) origin[k] = std::floor(lo[k] / s) * s;
+    double reach = std::numeric_limits<double>::min() * 0x1p60;
+    for (int k = 0; k < 3; ++k) reach = std::max(reach, hi[k] - origin[k]);
+    int e = std::ilogb(reach);
+    if (std::ldexp(1.0, e) < reach) ++e;
+    double size = std::ldexp(1.0, e);
+    for (int k = 0; k < 3; ++k) {
+      while (origin[k] + size < hi[k]) size *= 2;  // the rounding of hi - o, at most once
     }
     // Voxels of level max_level must be lattice cells of exact doubles, far above the ulps.
     const double finest = std::ldexp(size, -params_.max_level);
@@ -202,13 +209,6 @@ class OctreeBuilder {
                                              Num(finest) + " at coordinates up to " + Num(coord) +
                                              "; at most 2^32 voxels per side)");
     }
-    // Patch lattice spacing s: the largest power of two <= max_patch_size / sqrt(3).
-    const double target = params_.max_patch_size / std::sqrt(3.0);
-    int es = std::ilogb(target);
-    double s = std::ldexp(1.0, es);
-    if (s > target) s = std::ldexp(1.0, es - 1);
-    // Not finer than the coordinates allow either (a lattice plane must be an exact double).
-    s = std::max(s, std::ldexp(coord, -52 + 20));
     out_.patch_cell_ = s;
     tol_ = 64 * std::ldexp(coord, -52);
 

@@ -9,6 +9,7 @@
 #include "nusselt/octree/bounds.h"
 #include "nusselt/octree/gather.h"
 #include "nusselt/octree/octree.h"
+#include "nusselt/octree/radiosity.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/test_support/shapes.h"
@@ -173,6 +174,72 @@ TEST(Octree, RebuiltKeepsTheRadiosityFunction) {
     after[static_cast<std::size_t>(q.face)] += q.area * q.radiosity.front.x;
   }
   for (std::size_t f = 0; f < s.faces.size(); ++f) EXPECT_NEAR(before[f], after[f], 1e-12);
+}
+
+// A closed box on both sides of the coordinate planes x = 0 and z = 0 (the Cornell box's
+// extents, closed at the front), a ceiling lamp, and a block turned about the vertical like the
+// Cornell tall block (its side faces are exactly planar vertical quads; the patch cuts on them
+// are rounded points).
+scene::Scene ClosedCornell() {
+  scene::Scene s;
+  s.source = "test:closed-cornell";
+  s.materials.push_back(scene::Material{"wall", Vec3(0.7), Vec3(0.0), false, {}});
+  s.materials.push_back(scene::Material{"lamp", Vec3(0.5), Vec3(10.0), false, {}});
+  for (const auto& q : BoxQuads(Vec3(-1.02, 0.0, -1.04), Vec3(1.0, 1.99, 0.99), true)) {
+    s.faces.push_back(scene::Face{q, 0, {}});
+  }
+  s.faces.push_back(scene::Face{{Vec3(-0.24, 1.98, -0.22), Vec3(0.23, 1.98, -0.22),
+                                 Vec3(0.23, 1.98, 0.16), Vec3(-0.24, 1.98, 0.16)},
+                                1,
+                                {}});
+  // The lamp's back: the lamp is a thin slab closed against the ceiling.
+  s.faces.push_back(scene::Face{{Vec3(-0.24, 1.98, -0.22), Vec3(-0.24, 1.98, 0.16),
+                                 Vec3(0.23, 1.98, 0.16), Vec3(0.23, 1.98, -0.22)},
+                                0,
+                                {}});
+  const Vec3 c[4] = {Vec3(-0.53, 0.0, 0.09), Vec3(0.04, 0.0, -0.09), Vec3(-0.14, 0.0, -0.67),
+                     Vec3(-0.71, 0.0, -0.49)};
+  const double top = 1.2;
+  auto up = [&](const Vec3& v) { return Vec3(v.x, top, v.z); };
+  s.faces.push_back(scene::Face{{up(c[0]), up(c[1]), up(c[2]), up(c[3])}, 0, {}});
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 a = c[i], b = c[(i + 1) % 4];
+    s.faces.push_back(scene::Face{{a, up(a), up(b), b}, 0, {}});
+  }
+  return s;
+}
+
+// Regression: a scene extending on both sides of 0 along x and z got a root cube ending at 0
+// (the origin was a multiple of the cube's size), so the voxels did not contain the patches
+// beyond 0; the front-to-back order and the silhouette skip then lost them and the gathers at
+// their centres found nothing (row sums 0, black strips on the Cornell tall block).
+TEST(Octree, ClosedBoxAcrossZeroEveryRowSumsToOne) {
+  const scene::Scene s = ClosedCornell();
+  OctreeParams p;
+  p.max_patch_size = 0.6;
+  p.energy_threshold = 20.0;
+  p.max_level = 8;
+  const Octree o = Octree::Build(s, p);
+  EXPECT_GT(o.patches().size(), 100u);
+  // Every patch lies in its leaf's closed box.
+  std::size_t outside = 0;
+  for (std::size_t v = 0; v < o.voxels().size(); ++v) {
+    const Voxel& vox = o.voxels()[v];
+    for (int id : vox.patches) {
+      for (const Vec3& q : o.patches()[static_cast<std::size_t>(id)].vertices) {
+        for (int k = 0; k < 3; ++k) outside += !(vox.lo[k] <= q[k] && q[k] <= vox.hi[k]);
+      }
+    }
+  }
+  EXPECT_EQ(outside, 0u) << "patch vertex coordinates outside their leaf";
+  // Every row of the global pass (one gather per patch centre, own face excluded) sums to 1:
+  // a gather that lost its voxels would give a row sum of 0.
+  RadiosityOptions ro;
+  ro.threads = 2;
+  ro.tolerance = 1e-6;
+  const RadiositySolution sol = SolveRadiosity(o, ro);
+  EXPECT_LE(sol.max_row_sum_error, 1e-12);
+  EXPECT_TRUE(sol.converged);
 }
 
 TEST(Octree, BadParameters) {

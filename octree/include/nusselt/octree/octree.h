@@ -3,14 +3,15 @@
 //
 // ## The lattice
 //
-// Every cut is an axis-aligned plane of ONE dyadic lattice: the root voxel is the cube
-// [o, o + S]^3 with S = 2^e the smallest power of two not below the scene's largest extent and
-// o = floor(min / S) * S per axis (so every voxel corner o + i S / 2^l is a double computed
-// exactly while l <= max_level; Build checks that it is, see "Parameters"). Patching cuts faces
-// at the lattice planes of spacing s = the largest power of two <= max_patch_size / sqrt(3)
-// (level L_p = log2(S / s)); the octree build cuts patches at the mid-planes of the voxels it
-// subdivides, which are lattice planes of the same family. So a patch lies in one closed cell
-// of spacing s: its bounding-box diagonal is <= s sqrt(3) <= max_patch_size.
+// Every cut is an axis-aligned plane of ONE dyadic lattice. Patching cuts faces at the lattice
+// planes o + i s of spacing s = the largest power of two <= max_patch_size / sqrt(3); the root
+// voxel is the cube [o, o + S]^3 with o = floor(min / s) * s per axis (min: the scene's smallest
+// coordinates) and S = 2^e the smallest power of two with o + S >= max on every axis, so the
+// root contains the scene whatever the signs of its coordinates; the octree build cuts patches
+// at the mid-planes o + j S / 2^l of the voxels it subdivides, planes of the same family. Every
+// such plane is a double computed exactly while l <= max_level (Build checks it, see
+// "Parameters"). So a patch lies in one closed cell of spacing s (its bounding-box diagonal is
+// <= s sqrt(3) <= max_patch_size) and in its leaf's closed box.
 //
 // ## Cuts are rounded once, and the result is a valid exact scene
 //

@@ -15,8 +15,9 @@ add_executable(nusselt-bench
   src/compare_along_arc_bench.cc
   src/clip_bench.cc
   src/irradiance_bench.cc
-  src/polygon_bsp_bench.cc)
-target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases nusselt_verify_nef nusselt::scene
+  src/polygon_bsp_bench.cc
+  src/octree_bench.cc)
+target_link_libraries(nusselt-bench PRIVATE nusselt_robust_internal nusselt_verify_cases nusselt_verify_nef nusselt::scene nusselt::octree
                                             nusselt_test_support CGAL::CGAL
                                             benchmark::benchmark)
 nusselt_target_options(nusselt-bench)

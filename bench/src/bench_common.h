@@ -99,5 +99,6 @@ void RegisterCompareAlongArcBenchmarks();
 void RegisterClipBenchmarks();        // clip_intersection/<ours|cgal_nef>/<k> (clip_bench.cc)
 void RegisterIrradianceBenchmarks();  // irradiance_bruteforce/<scene> (irradiance_bench.cc)
 void RegisterPolygonBspBenchmarks();  // polygon_bsp_build/<scene>/<choice> (polygon_bsp_bench.cc)
+void RegisterOctreeBenchmarks();      // octree_gather/<scene> (octree_bench.cc)
 
 }  // namespace nusselt::bench

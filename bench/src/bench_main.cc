@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   RegisterClipBenchmarks();
   RegisterIrradianceBenchmarks();
   RegisterPolygonBspBenchmarks();
+  RegisterOctreeBenchmarks();
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

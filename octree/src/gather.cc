@@ -42,6 +42,8 @@ struct Gatherer::State {
   mutable hemisphere::CoverageBsp cover;
   CompensatedSum covered, h[3];
   std::vector<hemisphere::VisibleFragment> visible;
+  std::vector<hemisphere::ConvexPolygon> faces;  // ContentCovered's
+  std::vector<int> cell_stack;                   // ProjectLeaf's
 };
 
 Gatherer::Gatherer(const Octree& octree, const Vec3& x, const Vec3& n, int exclude_face) {
@@ -59,11 +61,16 @@ Gatherer::Gatherer(Gatherer&&) noexcept = default;
 
 bool Gatherer::SilhouetteCovered(int v) const {
   const Voxel& vox = s_->octree.voxels().at(static_cast<std::size_t>(v));
-  std::vector<hemisphere::ConvexPolygon> faces;
-  if (!internal::SilhouetteFaces(vox.lo, vox.hi, s_->x, s_->n, &faces)) return false;
-  std::vector<hemisphere::VisibleFragment> probe;
+  if (vox.empty()) return true;
+  return ContentCovered(vox.content_lo, vox.content_hi);
+}
+
+bool Gatherer::ContentCovered(const Vec3& lo, const Vec3& hi) const {
+  std::vector<hemisphere::ConvexPolygon>& faces = s_->faces;
+  faces.clear();
+  if (!internal::SilhouetteFaces(lo, hi, s_->x, s_->n, &faces)) return false;
   for (const hemisphere::ConvexPolygon& f : faces) {
-    if (s_->cover.Insert(f, -1, &probe, /*occlude=*/false) > 0) return false;
+    if (!s_->cover.Covers(f)) return false;
   }
   return true;
 }
@@ -79,44 +86,63 @@ VoxelContribution Gatherer::ProjectLeaf(int v, std::vector<PatchContribution>* p
   out.voxel = v;
   const Voxel& vox = octree.voxels()[static_cast<std::size_t>(v)];
   if (vox.patches.empty()) return out;
-  const scene::ExactScene& leaf = octree.LeafScene(v);
   const Vec3& x = s_->x;
   const Vec3& n = s_->n;
   CompensatedSum ff, h[3];
   std::map<std::pair<int, int>, CompensatedSum> per_patch;
-  leaf.bsp().FrontToBack(x, [&](const hemisphere::ScenePolygon& piece) {
-    ++out.patches_projected;
-    const int id = vox.patches[static_cast<std::size_t>(piece.id)];
-    const Patch& patch = octree.patches()[static_cast<std::size_t>(id)];
-    if (patch.face == s_->exclude_face) return true;
-    // The side rules of scene::Irradiance (exact_scene.cc): decided on the piece's plane triple;
-    // a piece x lies in the plane of, or with a vertex at x, is edge-on.
-    const robust::Sign side = robust::Orient(piece.plane[0], piece.plane[1], piece.plane[2], x);
-    if (side == robust::Sign::Zero) return true;
-    if (std::find(piece.vertices.begin(), piece.vertices.end(), x) != piece.vertices.end()) {
-      return true;
-    }
-    const hemisphere::Projection pr = hemisphere::ProjectConvex(x, piece.vertices);
-    if (pr.polygon.empty() || pr.front_facing != (side == robust::Sign::Positive)) return true;
-    const hemisphere::ConvexPolygon above = hemisphere::ClipToHemisphere(x, n, pr.polygon);
-    if (above.empty()) return true;
-    s_->visible.clear();
-    s_->cover.Insert(above, id, &s_->visible);
-    const Vec3& b = pr.front_facing ? patch.radiosity.front : patch.radiosity.back;
-    for (const hemisphere::VisibleFragment& f : s_->visible) {
-      const std::vector<Vec3> d =
-          hemisphere::MeasureDirections(x, f.polygon.vertices, f.polygon.edges);
-      const double m = hemisphere::FormFactor(d, n);
-      ff.Add(m);
-      s_->covered.Add(m);
-      for (int c = 0; c < 3; ++c) {
-        h[c].Add(b[c] * m);  // eq. 4
-        s_->h[c].Add(b[c] * m);
+  const std::vector<Octree::CullCell>& cells = octree.Cells(v);
+  // The cells front to back (octree.h: CullCell), those whose content is hidden skipped.
+  std::vector<int>& stack = s_->cell_stack;
+  stack.assign(1, 0);
+  while (!stack.empty() && !s_->cover.FullyCovered()) {
+    const Octree::CullCell& cell = cells[static_cast<std::size_t>(stack.back())];
+    stack.pop_back();
+    if (&cell != &cells[0] && ContentCovered(cell.content_lo, cell.content_hi)) continue;
+    if (!cell.leaf) {
+      int s = 0;
+      for (int k = 0; k < 3; ++k) {
+        if (x[k] > cell.mid[k]) s |= 1 << k;
       }
-      if (patches != nullptr) per_patch[{id, pr.front_facing ? 0 : 1}].Add(m);
+      for (int i = 7; i >= 0; --i) {
+        const int c = cell.children[static_cast<std::size_t>(i ^ s)];
+        if (c >= 0) stack.push_back(c);
+      }
+      continue;
     }
-    return !s_->cover.FullyCovered();
-  });
+    cell.scene->bsp().FrontToBack(x, [&](const hemisphere::ScenePolygon& piece) {
+      ++out.patches_projected;
+      const int id = cell.patches[static_cast<std::size_t>(piece.id)];
+      const Patch& patch = octree.patches()[static_cast<std::size_t>(id)];
+      if (patch.face == s_->exclude_face) return true;
+      // The side rules of scene::Irradiance (exact_scene.cc): decided on the piece's plane triple;
+      // a piece x lies in the plane of, or with a vertex at x, is edge-on.
+      const robust::Sign side = robust::Orient(piece.plane[0], piece.plane[1], piece.plane[2], x);
+      if (side == robust::Sign::Zero) return true;
+      if (std::find(piece.vertices.begin(), piece.vertices.end(), x) != piece.vertices.end()) {
+        return true;
+      }
+      const hemisphere::Projection pr = hemisphere::ProjectConvex(x, piece.vertices);
+      if (pr.polygon.empty() || pr.front_facing != (side == robust::Sign::Positive)) return true;
+      const hemisphere::ConvexPolygon above = hemisphere::ClipToHemisphere(x, n, pr.polygon);
+      if (above.empty()) return true;
+      s_->visible.clear();
+      s_->cover.Insert(above, id, &s_->visible);
+      const Vec3& b = pr.front_facing ? patch.radiosity.front : patch.radiosity.back;
+      for (const hemisphere::VisibleFragment& f : s_->visible) {
+        const std::vector<Vec3> d =
+            hemisphere::MeasureDirections(x, f.polygon.vertices, f.polygon.edges);
+        const double m = hemisphere::FormFactor(d, n);
+        ff.Add(m);
+        s_->covered.Add(m);
+        for (int c = 0; c < 3; ++c) {
+          h[c].Add(b[c] * m);  // eq. 4
+          s_->h[c].Add(b[c] * m);
+        }
+        if (patches != nullptr) per_patch[{id, pr.front_facing ? 0 : 1}].Add(m);
+      }
+      return !s_->cover.FullyCovered();
+    });
+  }
   out.form_factor = ff.value();
   out.H = Vec3(h[0].value(), h[1].value(), h[2].value());
   if (patches != nullptr) {

@@ -499,6 +499,7 @@ class OctreeBuilder {
 
   void BuildLeafScenes() {
     out_.leaf_scene_.assign(out_.voxels_.size(), nullptr);
+    out_.cells_.assign(out_.voxels_.size(), {});
     out_.patch_pieces_.assign(out_.patches_.size(), {});
     for (std::size_t v = 0; v < out_.voxels_.size(); ++v) {
       const Voxel& vox = out_.voxels_[v];
@@ -515,14 +516,86 @@ class OctreeBuilder {
       }
       const std::vector<SideRadiosity> zero(faces.size());
       out_.leaf_scene_[v] = std::make_shared<const scene::ExactScene>(faces, zero, rank);
-      // The pieces FrontToBack visits (pieces() also keeps those replaced by their convex
-      // parts); from any point it visits them all.
-      out_.leaf_scene_[v]->bsp().FrontToBack(vox.centre(), [&](const hemisphere::ScenePolygon& q) {
-        out_.patch_pieces_[static_cast<std::size_t>(vox.patches[static_cast<std::size_t>(q.id)])]
-            .push_back(q);
-        return true;
-      });
+      std::vector<Octree::CullCell>& cells = out_.cells_[v];
+      MakeCell(vox.lo, vox.hi, vox.patches, cells);
+      for (const Octree::CullCell& c : cells) {
+        if (!c.leaf) continue;
+        // The pieces FrontToBack visits (pieces() also keeps those replaced by their convex
+        // parts); from any point it visits them all.
+        c.scene->bsp().FrontToBack(vox.centre(), [&](const hemisphere::ScenePolygon& q) {
+          out_.patch_pieces_[static_cast<std::size_t>(c.patches[static_cast<std::size_t>(q.id)])]
+              .push_back(q);
+          return true;
+        });
+      }
     }
+  }
+
+  // Appends the culling cell of box [lo, hi] holding `ids` (and its cells below) to *cells;
+  // returns its index (see Octree::CullCell).
+  int MakeCell(const Vec3& lo, const Vec3& hi, const std::vector<int>& ids,
+               std::vector<Octree::CullCell>& cells) {
+    const int at = static_cast<int>(cells.size());
+    cells.emplace_back();
+    {
+      Octree::CullCell& c = cells.back();
+      c.mid = (lo + hi) * 0.5;
+      c.content_lo = Vec3(std::numeric_limits<double>::infinity());
+      c.content_hi = -c.content_lo;
+      for (int id : ids) {
+        for (const Vec3& q : out_.patches_[static_cast<std::size_t>(id)].vertices) {
+          c.content_lo = glm::min(c.content_lo, q);
+          c.content_hi = glm::max(c.content_hi, q);
+        }
+      }
+    }
+    const Vec3 mid = (lo + hi) * 0.5;
+    std::array<std::vector<int>, 8> parts;
+    bool split = ids.size() > Octree::kCellPatches && hi.x - lo.x >= 2 * out_.patch_cell_;
+    for (std::size_t i = 0; i < ids.size() && split; ++i) {
+      const std::vector<Vec3>& vs = out_.patches_[static_cast<std::size_t>(ids[i])].vertices;
+      int octant = 0;
+      for (int k = 0; k < 3; ++k) {
+        bool below = false, above = false;
+        for (const Vec3& q : vs) {
+          below |= q[k] < mid[k];
+          above |= q[k] > mid[k];
+        }
+        if (below && above) split = false;  // crosses a mid-plane: keep the cell whole
+        if (above) octant |= 1 << k;
+      }
+      parts[static_cast<std::size_t>(octant)].push_back(ids[i]);
+    }
+    if (!split) {
+      std::vector<scene::Face> faces;
+      std::vector<int> rank;
+      for (int id : ids) {
+        const Patch& p = out_.patches_[static_cast<std::size_t>(id)];
+        scene::Face f;
+        f.vertices = p.vertices;
+        f.where = scene_->faces[static_cast<std::size_t>(p.face)].where;
+        faces.push_back(std::move(f));
+        rank.push_back(p.face);
+      }
+      const std::vector<SideRadiosity> zero(faces.size());
+      cells[static_cast<std::size_t>(at)].patches = ids;
+      cells[static_cast<std::size_t>(at)].scene =
+          std::make_shared<const scene::ExactScene>(faces, zero, rank);
+      return at;
+    }
+    cells[static_cast<std::size_t>(at)].leaf = false;
+    for (int c = 0; c < 8; ++c) {
+      if (parts[static_cast<std::size_t>(c)].empty()) continue;
+      Vec3 clo, chi;
+      for (int k = 0; k < 3; ++k) {
+        const bool up = (c >> k) & 1;
+        clo[k] = up ? mid[k] : lo[k];
+        chi[k] = up ? hi[k] : mid[k];
+      }
+      const int child = MakeCell(clo, chi, parts[static_cast<std::size_t>(c)], cells);
+      cells[static_cast<std::size_t>(at)].children[static_cast<std::size_t>(c)] = child;
+    }
+    return at;
   }
 
   std::shared_ptr<const scene::Scene> scene_;
@@ -562,20 +635,33 @@ void Octree::Rebound(std::span<const SideRadiosity> b) {
     patches_[i].radiosity = b[i];
   }
   // Children have larger indices than their parents: one backward pass.
+  const Vec3 none_lo(std::numeric_limits<double>::infinity()), none_hi(-none_lo);
   for (std::size_t v = voxels_.size(); v-- > 0;) {
     Voxel& vox = voxels_[v];
     vox.max_radiosity = Vec3(0.0);
+    Vec3 lo = none_lo, hi = none_hi;
     if (vox.leaf()) {
       for (int id : vox.patches) {
-        const SideRadiosity& r = patches_[static_cast<std::size_t>(id)].radiosity;
-        vox.max_radiosity = glm::max(vox.max_radiosity, glm::max(r.front, r.back));
+        const Patch& p = patches_[static_cast<std::size_t>(id)];
+        vox.max_radiosity =
+            glm::max(vox.max_radiosity, glm::max(p.radiosity.front, p.radiosity.back));
+        for (const Vec3& q : p.vertices) {
+          lo = glm::min(lo, q);
+          hi = glm::max(hi, q);
+        }
       }
     } else {
       for (int c : vox.children) {
-        vox.max_radiosity =
-            glm::max(vox.max_radiosity, voxels_[static_cast<std::size_t>(c)].max_radiosity);
+        const Voxel& child = voxels_[static_cast<std::size_t>(c)];
+        vox.max_radiosity = glm::max(vox.max_radiosity, child.max_radiosity);
+        if (!child.empty()) {
+          lo = glm::min(lo, child.content_lo);
+          hi = glm::max(hi, child.content_hi);
+        }
       }
     }
+    vox.content_lo = lo;
+    vox.content_hi = hi;
   }
 }
 

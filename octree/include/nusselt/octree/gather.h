@@ -5,14 +5,16 @@
 //   H(x) = sum over patches A of B_s(A) * FF(x, A_vis(x))                               (eq. 4)
 //
 // Leaves are taken in Octree::FrontToBack order (a voxel never before one that can hide it); in a
-// leaf its patches come in the front-to-back order of the leaf's PolygonBsp (Octree::LeafScene).
+// leaf its culling cells (octree.h) in the same octant order, and in a cell its patches in the
+// front-to-back order of the cell's PolygonBsp.
 // Each convex piece is projected, clipped to the hemisphere and filtered through ONE CoverageBsp
 // for the whole point (hemisphere/coverage.h), exactly as scene::Irradiance does over all faces
 // (same side rules: x strictly in front of a face's plane sees its front, strictly behind its
 // back, in the plane nothing). Two shortcuts, both exact:
-//   - a voxel whose silhouette (bounds.h) has no part in an uncovered cell (CoverageBsp::Insert
-//     with occlude = false reports no fragment) is skipped with everything below it: none of its
-//     patches could show a fragment;
+//   - a voxel, or a culling cell of a leaf, whose content box (Voxel::content_lo/hi: the bounding
+//     box of its patches) has a silhouette that is covered (CoverageBsp::Covers of each
+//     silhouette face) is skipped with everything below it: none of its patches could show a
+//     fragment;
 //   - the traversal stops when CoverageBsp::FullyCovered() (no empty cell above the horizon).
 // So the result equals scene::Irradiance over the patches as faces (and over the scene's faces,
 // up to the rounding of the cut points and the measurement of more, smaller fragments): the
@@ -81,8 +83,8 @@ class Gatherer {
   ~Gatherer();
   Gatherer(Gatherer&&) noexcept;
 
-  // True when voxel v's silhouette (any voxel) has no part in an uncovered cell; false when x is
-  // in v's closed box.
+  // True when nothing of voxel v (any voxel) can be visible: it has no patch, or the silhouette
+  // of its content box has no part in an uncovered cell; false when x is in the content box.
   bool SilhouetteCovered(int v) const;
   // Projects leaf v's patches front to back into the covered region and returns what they
   // contributed (visible parts not hidden by anything projected before). Precondition: v is a
@@ -94,6 +96,9 @@ class Gatherer {
   Vec3 H() const;          // sum of the contributions so far
 
  private:
+  // True when every point of box [lo, hi] (may be flat) is hidden from x or below the horizon;
+  // false when x is in the closed box.
+  bool ContentCovered(const Vec3& lo, const Vec3& hi) const;
   struct State;
   std::unique_ptr<State> s_;
 };

@@ -105,6 +105,11 @@ struct Voxel {
   std::array<int, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};
   std::vector<int> patches;  // leaves only: indices into Octree::patches(), increasing
   Vec3 max_radiosity{0.0};   // ⌈B(v)⌉ (eq. 5) per channel over the patches below, both sides
+  // The bounding box of the patch vertices below (inside [lo, hi]; may be flat); content_lo >
+  // content_hi on every axis when there is no patch below. Whatever is hidden of this box from
+  // x is hidden of the voxel's patches: the gather's skip tests it rather than [lo, hi].
+  Vec3 content_lo{1.0}, content_hi{0.0};
+  bool empty() const { return !(content_lo.x <= content_hi.x); }
   bool leaf() const { return children[0] < 0; }
   Vec3 centre() const { return (lo + hi) * 0.5; }
 };
@@ -143,8 +148,8 @@ class Octree {
   // the scene's order). Its radiosities are zero: B is read from patches(). Precondition: v is a
   // leaf with patches (else kPrecondition).
   const scene::ExactScene& LeafScene(int v) const;
-  // The convex pieces of patch i in its leaf's BSP (ids are its index in the leaf), whose union
-  // is the patch.
+  // The convex pieces of patch i, whose union is the patch (pieces of its convex decomposition,
+  // split further by the BSP of the culling cell it lies in; ids are not meaningful).
   const std::vector<hemisphere::ScenePolygon>& PatchPieces(int i) const {
     return patch_pieces_.at(static_cast<std::size_t>(i));
   }
@@ -157,9 +162,28 @@ class Octree {
   void FrontToBack(const Vec3& x, const std::function<Visit(int)>& visit) const;
 
  private:
+  // The culling cells of a leaf: the gather's finer grouping of a leaf's patches below eq. 6
+  // (which keeps the leaves, their bounds and their patches). The leaf's box is cell 0; a cell
+  // with more than kCellPatches patches is split at its mid-planes into octant cells, down to
+  // cells of size 2 s (mid-planes then are patch-lattice planes, which no patch crosses), and
+  // only when every one of its patches lies in one octant's closed box; so the octant order
+  // from x (FrontToBack's) is a front-to-back order of the cells too, and each cell leaf's
+  // patches are ordered by the cell's own PolygonBsp. Cells without patches are left out.
+  struct CullCell {
+    Vec3 mid{0.0};                          // the mid-point of the cell's box (octant order)
+    Vec3 content_lo{0.0}, content_hi{0.0};  // the bounding box of its patch vertices
+    std::array<int, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};  // indices in the leaf's cells
+    bool leaf = true;
+    std::vector<int> patches;  // cell leaves: indices into patches(), increasing
+    std::shared_ptr<const scene::ExactScene> scene;  // cell leaves: face k is patches[k]
+  };
+  static constexpr std::size_t kCellPatches = 4;
+  const std::vector<CullCell>& Cells(int v) const { return cells_[static_cast<std::size_t>(v)]; }
+
   OctreeParams params_;
   std::vector<Patch> patches_;
   std::vector<Voxel> voxels_;
+  std::vector<std::vector<CullCell>> cells_;  // per voxel; empty but for leaves with patches
   std::vector<std::shared_ptr<const scene::ExactScene>> leaf_scene_;  // per voxel; null if none
   std::size_t face_count_ = 0;
   double patch_cell_ = 0.0;
@@ -167,6 +191,7 @@ class Octree {
   std::shared_ptr<const scene::Scene> scene_;  // a copy of the scene built from (for Rebuilt)
 
   friend class OctreeBuilder;
+  friend class Gatherer;
 };
 
 // Scalar size of an RGB radiosity: its largest channel.

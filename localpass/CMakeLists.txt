@@ -77,6 +77,41 @@ if(NUSSELT_BUILD_TESTS)
                    -DSTATUS=1 "-DSTDERR=no-such-scene.obj: cannot open"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
 
+  # `nusselt info` and `nusselt radiosity`: a run on a tiny lit scene, then bad input, one row
+  # per case: NAME, ARGS ('|'-separated), exit status, text stderr must contain.
+  set(_oct_dir ${CMAKE_CURRENT_BINARY_DIR}/octree-cli-test)
+  file(WRITE ${_oct_dir}/tri.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+  add_test(NAME localpass.info_runs COMMAND nusselt info ${_oct_dir}/tri.obj --json)
+  set_tests_properties(localpass.info_runs PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"polygons\":1,.*\"voxels\":1}")
+  add_test(NAME localpass.info_living_room COMMAND nusselt info builtin:living-room --json)
+  # Issue 9's must-show: 1,000 <= polygons <= 2,000 (2,000 itself is not matched) and at least
+  # 2,000 patches (to 9,999) with the default parameters (the JSON keys are sorted).
+  set_tests_properties(localpass.info_living_room PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"patches\":[2-9][0-9][0-9][0-9],\"polygons\":1[0-9][0-9][0-9],")
+  set(_oct_rows
+    "radiosity_no_emitter|radiosity|${_oct_dir}/tri.obj|--out|${_oct_dir}/s.json|1|no emitter"
+    "info_unknown_builtin|info|builtin:no-such-room|1|unknown built-in scene 'no-such-room'"
+    "radiosity_unknown_builtin|radiosity|builtin:no-such-room|--out|${_oct_dir}/s.json|1|unknown built-in scene"
+    "info_zero_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|0|1|max-patch-size must be a positive finite number, got 0"
+    "info_negative_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|-1|1|max-patch-size must be a positive finite number"
+    "info_nan_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|nan|1|max-patch-size must be a positive finite number, got nan"
+    "info_inf_energy_threshold|info|${_oct_dir}/tri.obj|--energy-threshold|inf|1|energy-threshold must be a positive finite number, got inf"
+    "radiosity_zero_energy_threshold|radiosity|builtin:living-room|--energy-threshold|0|--out|${_oct_dir}/s.json|1|energy-threshold must be a positive finite number, got 0"
+    "info_max_level_too_deep|info|${_oct_dir}/tri.obj|--max-level|39|1|max-level 39 is beyond what the coordinates allow"
+    "info_max_level_out_of_range|info|${_oct_dir}/tri.obj|--max-level|41|1|max-level must be in [0, 40], got 41")
+  foreach(_row IN LISTS _oct_rows)
+    string(REPLACE "|" ";" _f "${_row}")
+    list(POP_FRONT _f _name)
+    list(POP_BACK _f _stderr)
+    list(POP_BACK _f _status)
+    list(JOIN _f "|" _args)
+    add_test(NAME localpass.${_name}
+             COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:nusselt> "-DARGS=${_args}"
+                     -DSTATUS=${_status} "-DSTDERR=${_stderr}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
+  endforeach()
+
   # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
   add_executable(nusselt_localpass_test
     test/camera_test.cc

@@ -43,7 +43,8 @@ add_library(nusselt_verify_campaigns STATIC
             src/fuzz_checks.cc src/fuzz_campaign.cc)
 target_link_libraries(nusselt_verify_campaigns PUBLIC nusselt_verify_reference nusselt_verify_cases
                                                       nusselt_verify_nef nusselt_verify_fuzzref
-                                                      nusselt::scene nlohmann_json::nlohmann_json
+                                                      nusselt::scene nusselt::octree
+                                                      nlohmann_json::nlohmann_json
                                                       Threads::Threads)
 nusselt_target_options(nusselt_verify_campaigns)
 

@@ -29,6 +29,8 @@ double SecondsSince(Clock::time_point t0) {
 const std::vector<const char*> kSceneChecks{"predicates", "split",        "clip_nef",
                                             "visibility", "lone_emitter", "parallel_rectangles"};
 
+const std::vector<const char*> kBoundsChecks{"bounds"};
+
 const FuzzClass kClasses[] = {
     {"coplanar",
      "patches in one plane: overlapping, sharing edges, nested; x in the plane or off it",
@@ -44,6 +46,10 @@ const FuzzClass kClasses[] = {
      GenerateNear, kSceneChecks},
     {"scene", "closed rooms with furniture: the visible form factors sum to 1", GenerateScene,
      kSceneChecks},
+    {"bounds",
+     "furnished rooms through the octree: every voxel's exact occluded contribution (brute force) "
+     "<= its conservative bound; eq8 exceedances and contribution/bound counted",
+     GenerateBounds, kBoundsChecks},
 };
 
 CheckResult RunOneCheck(const FuzzCase& c, const std::string& check, const CheckOptions& o) {
@@ -86,6 +92,7 @@ void FuzzClassOutcome::Add(const FuzzClassOutcome& o, std::size_t max_findings) 
     q.comparisons += t.comparisons;
     q.disagreements += t.disagreements;
     q.skipped += t.skipped;
+    for (const auto& [key, v] : t.sums) q.sums[key] += v;
   }
   for (const auto& [k, n] : o.variants) variants[k] += n;
   for (const Finding& f : o.findings) {
@@ -232,6 +239,7 @@ bool TallyCase(const FuzzCase& c, const std::vector<CheckResult>& results,
     q.comparisons += r.comparisons;
     q.disagreements += r.disagreement_count > 0;
     q.skipped += r.skipped;
+    for (const auto& [name, v] : r.sums) q.sums[name] += v;
     o.comparisons += r.comparisons;
     if (r.disagreement_count > 0 && !bad) {
       bad = true;
@@ -427,6 +435,21 @@ std::string SummaryMarkdown(const FuzzResult& r) {
       }
     }
     s << "\n";
+  }
+  for (const FuzzClassOutcome& c : r.classes) {
+    for (const auto& [check, tally] : c.by_check) {
+      if (tally.sums.empty()) continue;
+      const auto pairs = tally.sums.find("pairs");
+      s << "\n" << c.name << " / " << check << ":";
+      for (const auto& [name, v] : tally.sums) {
+        if (name.rfind("ratio_sum:", 0) == 0 && pairs != tally.sums.end() && pairs->second > 0) {
+          s << " mean contribution/bound " << name.substr(10) << " " << v / pairs->second << ";";
+        } else {
+          s << " " << name << " " << v << ";";
+        }
+      }
+      s << "\n";
+    }
   }
   bool any = false;
   for (const FuzzClassOutcome& c : r.classes) {

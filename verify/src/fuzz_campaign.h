@@ -66,7 +66,8 @@ struct FuzzOptions {
 
 struct CheckTally {
   std::uint64_t cases = 0, comparisons = 0, disagreements = 0;
-  std::uint64_t skipped = 0;  // cases where part of the check did not apply (CheckResult)
+  std::uint64_t skipped = 0;           // cases where part of the check did not apply (CheckResult)
+  std::map<std::string, double> sums;  // CheckResult::sums added up
 };
 
 struct Finding {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <utility>
@@ -19,6 +20,8 @@
 #include "nef_check.h"
 #include "nusselt/hemisphere/face_decomposition.h"
 #include "nusselt/hemisphere/polygon_bsp.h"
+#include "nusselt/octree/bounds.h"
+#include "nusselt/octree/octree.h"
 #include "nusselt/robust/constructions.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/scene/exact_scene.h"
@@ -595,10 +598,138 @@ CheckResult CheckParallelRectangles(const FuzzCase& c, const CheckOptions&) {
   return r;
 }
 
+// ---------------------------------------------------------------------------------------------
+// bounds
+
+// The octree of the case's faces (one-sided, B of each patch = its face's FuzzFace::radiosity
+// on the front, rebuilt on that B), and at each point (x, and 8 patch centres), for every leaf:
+// its exact occluded contribution C(x, v) = sum over its patches A of B(A) FF(x, A_vis), by brute
+// force (scene::Irradiance over all patches as faces of one ExactScene: visibility against the
+// whole scene, no octree), against VoxelBound's conservative bound:
+//   C <= bound + 1e-9 bound + 1e-14 ⌈B(v)⌉   per channel.
+// The slack is the measurements' error: relative for fragments facing x, but only absolute for
+// edge-on and horizon-hugging slivers (form_factor.h: measured <= 6.3e-17 of FF each), times
+// ⌈B(v)⌉. Also counted (not disagreements): pairs with C > 0, eq8 bounds below C, and the sums
+// of C / bound for each bound (largest channel).
+CheckResult CheckBounds(const FuzzCase& c, const CheckOptions&) {
+  const auto HexVec = [](const Vec3& v) {
+    return "(" + HexDouble(v.x) + ", " + HexDouble(v.y) + ", " + HexDouble(v.z) + ")";
+  };
+  CheckResult r;
+  r.name = "bounds";
+  if (c.faces.empty()) return r;
+  r.applied = true;
+  scene::Scene s;
+  s.source = "fuzz:bounds";
+  for (const FuzzFace& f : c.faces) s.faces.push_back(scene::Face{f.face.vertices, -1, {}});
+  octree::OctreeParams params;
+  params.max_patch_size = 1.0;
+  params.energy_threshold = 0.5;
+  params.max_level = 5;
+  octree::Octree o;
+  try {
+    const octree::Octree first = octree::Octree::Build(s, params);
+    std::vector<scene::SideRadiosity> b(first.patches().size());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      b[i].front = c.faces[static_cast<std::size_t>(first.patches()[i].face)].radiosity;
+    }
+    o = first.Rebuilt(b);
+  } catch (const std::exception& e) {
+    ++r.comparisons;
+    Disagree(r, "the octree build threw: " + ErrorText(e));
+    return r;
+  }
+  std::vector<scene::Face> faces;
+  std::vector<scene::SideRadiosity> rad;
+  std::vector<int> rank;
+  std::vector<int> leaf_of(o.patches().size(), -1);
+  for (std::size_t v = 0; v < o.voxels().size(); ++v) {
+    for (int id : o.voxels()[v].patches)
+      leaf_of[static_cast<std::size_t>(id)] = static_cast<int>(v);
+  }
+  for (const octree::Patch& p : o.patches()) {
+    faces.push_back(scene::Face{p.vertices, -1, {}});
+    rad.push_back(p.radiosity);
+    rank.push_back(p.face);
+  }
+  // The points: the case's x, and the centres of 8 patches spread over the list with their
+  // normals (points on surfaces, as the global pass and the renderer take them).
+  std::vector<std::pair<Vec3, Vec3>> points{{c.x, c.n}};
+  for (std::size_t k = 0; k < 8 && !o.patches().empty(); ++k) {
+    const octree::Patch& p = o.patches()[k * o.patches().size() / 8];
+    points.emplace_back(p.centre, p.normal);
+  }
+  double pairs = 0, eq8_exceeded = 0;
+  double ratio[3] = {0, 0, 0};
+  const octree::BoundKind kinds[3] = {octree::BoundKind::kEq7, octree::BoundKind::kEq8,
+                                      octree::BoundKind::kConservative};
+  std::unique_ptr<scene::ExactScene> exact;
+  try {
+    exact = std::make_unique<scene::ExactScene>(faces, rad, rank);
+  } catch (const std::exception& e) {
+    ++r.comparisons;
+    Disagree(r, "the patches' ExactScene threw: " + ErrorText(e));
+    return r;
+  }
+  for (const auto& [x, n] : points) {
+    std::map<int, Vec3> contribution;
+    try {
+      scene::IrradianceOptions opt;
+      opt.want_fragments = true;
+      const scene::PointIrradiance p = scene::Irradiance(*exact, x, n, opt);
+      for (const scene::FaceFragment& f : p.fragments) {
+        const scene::SideRadiosity& b = rad[static_cast<std::size_t>(f.face)];
+        contribution[leaf_of[static_cast<std::size_t>(f.face)]] +=
+            (f.front ? b.front : b.back) * f.form_factor;
+      }
+    } catch (const std::exception& e) {
+      ++r.comparisons;
+      Disagree(r, "the brute-force irradiance threw: " + ErrorText(e));
+      return r;
+    }
+    for (const auto& [v, C] : contribution) {
+      Vec3 bound[3];
+      for (int k = 0; k < 3; ++k) bound[k] = octree::VoxelBound(o, v, x, n, kinds[k]);
+      ++r.comparisons;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double slack =
+            1e-9 * bound[2][ch] + 1e-14 * o.voxels()[static_cast<std::size_t>(v)].max_radiosity[ch];
+        if (C[ch] > bound[2][ch] + slack) {
+          Disagree(r, "voxel " + std::to_string(v) + " channel " + std::to_string(ch) +
+                          ": exact contribution " + Num(C[ch]) + " > conservative bound " +
+                          Num(bound[2][ch]) + " at x " + HexVec(x) + " n " + HexVec(n));
+          break;
+        }
+      }
+      const double m = octree::MaxChannel(C);
+      if (!(m > 0)) continue;
+      ++pairs;
+      bool over8 = false;
+      for (int ch = 0; ch < 3; ++ch) over8 |= C[ch] > bound[1][ch];
+      eq8_exceeded += over8;
+      for (int k = 0; k < 3; ++k) {
+        const double bk = octree::MaxChannel(bound[k]);
+        ratio[k] += bk > 0 ? std::min(m / bk, 1e300) : 0.0;
+      }
+    }
+  }
+  r.sums["points"] = static_cast<double>(points.size());
+  r.sums["pairs"] = pairs;
+  r.sums["eq8_exceeded"] = eq8_exceeded;
+  r.sums["ratio_sum:eq7"] = ratio[0];
+  r.sums["ratio_sum:eq8"] = ratio[1];
+  r.sums["ratio_sum:conservative"] = ratio[2];
+  return r;
+}
+
 constexpr CheckSpec kChecks[] = {
-    {"predicates", CheckPredicates},    {"split", CheckSplit},
-    {"clip_nef", CheckClipNef},         {"visibility", CheckVisibility},
-    {"lone_emitter", CheckLoneEmitter}, {"parallel_rectangles", CheckParallelRectangles},
+    {"predicates", CheckPredicates},
+    {"split", CheckSplit},
+    {"clip_nef", CheckClipNef},
+    {"visibility", CheckVisibility},
+    {"lone_emitter", CheckLoneEmitter},
+    {"parallel_rectangles", CheckParallelRectangles},
+    {"bounds", CheckBounds},
 };
 
 }  // namespace

@@ -52,6 +52,9 @@
 #include <string_view>
 #include <vector>
 
+#include <map>
+#include <string>
+
 #include "fuzz_case.h"
 
 namespace nusselt::verify {
@@ -66,6 +69,9 @@ struct CheckResult {
   // whose rounded 3D splits move geometry by more than 1e-12 of x's distance (fuzz_checks.cc,
   // SplitConditioning).
   std::uint64_t skipped = 0;
+  // Named totals the campaign adds up per check and prints (bounds: "pairs", "eq8_exceeded",
+  // "ratio_sum:<bound>"; the summary prints ratio sums as means over "pairs").
+  std::map<std::string, double> sums;
 };
 
 struct CheckOptions {

@@ -762,5 +762,8 @@ FuzzCase GenerateNear(std::uint64_t seed, std::uint64_t index) {
 FuzzCase GenerateScene(std::uint64_t seed, std::uint64_t index) {
   return Make("scene", kTagScene, seed, index, MakeScene);
 }
+FuzzCase GenerateBounds(std::uint64_t seed, std::uint64_t index) {
+  return Make("bounds", kTagScene ^ 0x626f756e6473ULL, seed, index, MakeScene);
+}
 
 }  // namespace nusselt::verify

@@ -35,5 +35,7 @@ FuzzCase GenerateTouching(std::uint64_t seed, std::uint64_t index);
 FuzzCase GenerateInterpenetrating(std::uint64_t seed, std::uint64_t index);
 FuzzCase GenerateNear(std::uint64_t seed, std::uint64_t index);
 FuzzCase GenerateScene(std::uint64_t seed, std::uint64_t index);
+// The rooms of GenerateScene, unperturbed (the bounds check builds an octree on them).
+FuzzCase GenerateBounds(std::uint64_t seed, std::uint64_t index);
 
 }  // namespace nusselt::verify

@@ -77,8 +77,9 @@ if(NUSSELT_BUILD_TESTS)
                    -DSTATUS=1 "-DSTDERR=no-such-scene.obj: cannot open"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
 
-  # `nusselt info` and `nusselt radiosity`: a run on a tiny lit scene, then bad input, one row
-  # per case: NAME, ARGS ('|'-separated), exit status, text stderr must contain.
+  # `nusselt info` and `nusselt radiosity`: a run on a tiny scene, then bad input, one row per
+  # case: NAME, ARGS ('|'-separated), exit status (2: a bad option; 1: the scene cannot be
+  # solved), text stderr must contain.
   set(_oct_dir ${CMAKE_CURRENT_BINARY_DIR}/octree-cli-test)
   file(WRITE ${_oct_dir}/tri.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
   add_test(NAME localpass.info_runs COMMAND nusselt info ${_oct_dir}/tri.obj --json)
@@ -91,15 +92,15 @@ if(NUSSELT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"patches\":[2-9][0-9][0-9][0-9],\"polygons\":1[0-9][0-9][0-9],")
   set(_oct_rows
     "radiosity_no_emitter|radiosity|${_oct_dir}/tri.obj|--out|${_oct_dir}/s.json|1|no emitter"
-    "info_unknown_builtin|info|builtin:no-such-room|1|unknown built-in scene 'no-such-room'"
-    "radiosity_unknown_builtin|radiosity|builtin:no-such-room|--out|${_oct_dir}/s.json|1|unknown built-in scene"
-    "info_zero_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|0|1|max-patch-size must be a positive finite number, got 0"
-    "info_negative_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|-1|1|max-patch-size must be a positive finite number"
-    "info_nan_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|nan|1|max-patch-size must be a positive finite number, got nan"
-    "info_inf_energy_threshold|info|${_oct_dir}/tri.obj|--energy-threshold|inf|1|energy-threshold must be a positive finite number, got inf"
-    "radiosity_zero_energy_threshold|radiosity|builtin:living-room|--energy-threshold|0|--out|${_oct_dir}/s.json|1|energy-threshold must be a positive finite number, got 0"
-    "info_max_level_too_deep|info|${_oct_dir}/tri.obj|--max-level|39|1|max-level 39 is beyond what the coordinates allow"
-    "info_max_level_out_of_range|info|${_oct_dir}/tri.obj|--max-level|41|1|max-level must be in [0, 40], got 41")
+    "info_unknown_builtin|info|builtin:no-such-room|2|unknown built-in scene 'no-such-room'"
+    "radiosity_unknown_builtin|radiosity|builtin:no-such-room|--out|${_oct_dir}/s.json|2|unknown built-in scene"
+    "info_zero_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|0|2|max-patch-size must be a positive finite number, got 0"
+    "info_negative_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|-1|2|max-patch-size must be a positive finite number"
+    "info_nan_patch_size|info|${_oct_dir}/tri.obj|--max-patch-size|nan|2|max-patch-size must be a positive finite number, got nan"
+    "info_inf_energy_threshold|info|${_oct_dir}/tri.obj|--energy-threshold|inf|2|energy-threshold must be a positive finite number, got inf"
+    "radiosity_zero_energy_threshold|radiosity|builtin:living-room|--energy-threshold|0|--out|${_oct_dir}/s.json|2|energy-threshold must be a positive finite number, got 0"
+    "info_max_level_too_deep|info|${_oct_dir}/tri.obj|--max-level|39|2|max-level 39 is beyond what the coordinates allow"
+    "info_max_level_out_of_range|info|${_oct_dir}/tri.obj|--max-level|41|2|max-level must be in [0, 40], got 41")
   foreach(_row IN LISTS _oct_rows)
     string(REPLACE "|" ";" _f "${_row}")
     list(POP_FRONT _f _name)

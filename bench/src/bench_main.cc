@@ -66,6 +66,7 @@ void RegisterAll() {
   RegisterClipBenchmarks();
   RegisterIrradianceBenchmarks();
   RegisterPolygonBspBenchmarks();
+  RegisterOctreeBenchmarks();
 }
 
 void AddContext() {

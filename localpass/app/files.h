@@ -9,10 +9,10 @@
 // Writing: CheckOutputDir for an output folder or the folder of an output prefix and
 // CheckOutputFile for each output before the work, then WriteFileAtomically (or the library's
 // own atomic writer, localpass/image.h, for the renderer's files), so that a failure (a full
-// disk, an error half way through an image) never leaves a partial file under the final name. The policy for existing outputs, the
-// same in every subcommand: a regular file (or a symbolic link) of the name being written is
-// replaced; anything else there (a folder, a device, a FIFO) is an error and is left alone.
-// Files are created with mode 0666 less the umask.
+// disk, an error half way through an image) never leaves a partial file under the final name. The
+// policy for existing outputs, the same in every subcommand: a regular file (or a symbolic link) of
+// the name being written is replaced; anything else there (a folder, a device, a FIFO) is an error
+// and is left alone. Files are created with mode 0666 less the umask.
 #pragma once
 
 #include <functional>

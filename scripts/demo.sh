@@ -14,7 +14,8 @@
 #      error-bounded pass (fig. 6) whose error is at most 0.2 / 2 of H at every pixel: DIR/tol.*;
 #    and prints the figures of both passes (from DIR/exact.json and DIR/tol.json) and the largest
 #    relative difference between the two images.
-#    The default 96 x 72 takes a few minutes on 2 cores (Release): most of it the exact pass.
+#    The default 64 x 48 takes about 5 minutes on 2 cores (Release): the global pass about 2,
+#    the exact pass about 2, the error-bounded pass about 1.
 # NUSSELT_JOBS sets the build parallelism (default: the number of cores).
 set -euo pipefail
 
@@ -26,7 +27,7 @@ if [[ "${1:-}" == orient ]]; then
   mode=orient
   shift
 fi
-out=nusselt-demo width=96 height=72 threads="$jobs"
+out=nusselt-demo width=64 height=48 threads="$jobs"
 if [[ $mode == render ]]; then
   while [[ $# -gt 0 ]]; do
     case "$1" in

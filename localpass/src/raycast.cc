@@ -10,6 +10,7 @@
 
 #include "nusselt/hemisphere/face_decomposition.h"
 #include "nusselt/robust/error.h"
+#include "nusselt/robust/predicates.h"
 
 namespace nusselt::localpass {
 
@@ -262,6 +263,27 @@ bool Raycaster::TestTriangle(std::size_t i, const RayFrame& r, double tmin, doub
   return true;
 }
 
+namespace {
+
+// The hit point is interpolated in doubles, so it can land a few ulps beyond the face's plane, on
+// the side away from the ray's origin; the exact hemisphere pipeline would then see the scene from
+// behind that face (in a closed room: from outside it, H = 0). Decided exactly: while x lies
+// strictly on the other side of the plane of (a, b, c) than the origin, x moves towards the origin
+// by doubling fractions of the distance (from 2^-53), so it ends on the plane or in front of it by
+// a few ulps. An origin on the plane (an edge-on ray) leaves x as it is.
+void KeepOnTheOriginsSide(const Vec3& origin, const Vec3& a, const Vec3& b, const Vec3& c,
+                          Vec3* x) {
+  const robust::Sign o = robust::Orient(origin, a, b, c);
+  if (o == robust::Sign::Zero) return;
+  const Vec3 back = origin - *x;
+  for (double f = 0x1p-53; f < 0x1p-10; f *= 2.0) {
+    if (robust::Orient(*x, a, b, c) != -o) return;
+    *x += back * f;
+  }
+}
+
+}  // namespace
+
 std::optional<Hit> Raycaster::Finish(const Candidate& best) const {
   if (!best.found) return std::nullopt;
   const Triangle& tri = triangles_[best.triangle];
@@ -319,7 +341,11 @@ std::optional<Hit> Raycaster::Intersect(const Vec3& origin, const Vec3& directio
     }
   }
   std::optional<Hit> h = Finish(best);
-  if (h) h->front = glm::dot(direction, h->normal) < 0.0;
+  if (h) {
+    h->front = glm::dot(direction, h->normal) < 0.0;
+    const auto& v = triangles_[best.triangle].v;
+    KeepOnTheOriginsSide(origin, v[0], v[1], v[2], &h->x);
+  }
   return h;
 }
 
@@ -330,7 +356,11 @@ std::optional<Hit> Raycaster::IntersectBruteForce(const Vec3& origin, const Vec3
   const RayFrame r = MakeFrame(origin, direction);
   for (std::size_t i = 0; i < triangles_.size(); ++i) TestTriangle(i, r, tmin, tmax, best);
   std::optional<Hit> h = Finish(best);
-  if (h) h->front = glm::dot(direction, h->normal) < 0.0;
+  if (h) {
+    h->front = glm::dot(direction, h->normal) < 0.0;
+    const auto& v = triangles_[best.triangle].v;
+    KeepOnTheOriginsSide(origin, v[0], v[1], v[2], &h->x);
+  }
   return h;
 }
 

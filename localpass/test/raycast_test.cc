@@ -8,6 +8,7 @@
 #include <random>
 
 #include "nusselt/robust/error.h"
+#include "nusselt/robust/predicates.h"
 
 namespace nusselt::localpass {
 namespace {
@@ -84,6 +85,32 @@ TEST(Raycast, BvhEqualsBruteForceOnRandomTriangles) {
     }
     EXPECT_GT(hits, 1200) << "too few hits to test anything";
   }
+}
+
+// The hit point is never strictly beyond its face's plane seen from the ray's origin (decided by
+// exact Orient): a point rounded 1 ulp outside a closed room would see the room from outside. The
+// room's sides (2.625 and 4.5 high and deep, as the living room's) make interpolated hit points
+// round off their planes often.
+TEST(Raycast, HitPointsStayOnTheOriginsSideOfTheirFace) {
+  std::vector<scene::Face> faces = ClosedCube(5);
+  for (scene::Face& f : faces) {
+    for (Vec3& v : f.vertices) v = Vec3(3.0 + 3.0 * v.x, 1.3125 + 1.3125 * v.y, 2.25 + 2.25 * v.z);
+  }
+  const Raycaster rc(faces);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  int behind = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 o(6.0 * u(rng), 2.625 * u(rng), 4.5 * u(rng));
+    const Vec3 d = Vec3(u(rng), u(rng), u(rng)) - Vec3(0.5);
+    const auto h = rc.Intersect(o, d);
+    ASSERT_TRUE(h.has_value());
+    const scene::Face& f = faces[static_cast<std::size_t>(h->face)];
+    const robust::Sign so = robust::Orient(o, f.vertices[0], f.vertices[1], f.vertices[2]);
+    const robust::Sign sx = robust::Orient(h->x, f.vertices[0], f.vertices[1], f.vertices[2]);
+    if (sx == -so) ++behind;
+  }
+  EXPECT_EQ(behind, 0) << "hit points beyond their face's plane";
 }
 
 TEST(Raycast, ClosedMeshIsWatertight) {

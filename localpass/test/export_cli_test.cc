@@ -10,35 +10,21 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_run.h"
 #include "nusselt/scene/load.h"
 #include "test_files.h"
 
 namespace nusselt::localpass {
 namespace {
 
+using cli_test::Quote;
+using cli_test::Result;
+using cli_test::RunCli;
+
 using scene::test_util::ReadFile;
 using scene::test_util::TempDir;
 
-const std::string kCli = NUSSELT_CLI;
 const std::string kScenes = NUSSELT_SCENES_DIR;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result RunCli(const TempDir& d, const std::string& args) {
-  const std::string out = d.Path("stdout.txt"), err = d.Path("stderr.txt");
-  const std::string cmd = "'" + kCli + "' " + args + " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  r.out = ReadFile(out);
-  r.err = ReadFile(err);
-  return r;
-}
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 // A usage error: CLI11's codes (100 to 127) or the project's 2.
 bool IsUsage(int code) { return code == 2 || (code >= 100 && code <= 127); }

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.h"
 #include "nusselt/hemisphere/form_factor.h"
 #include "nusselt/robust/predicates.h"
 #include "test_files.h"
@@ -26,35 +27,20 @@
 namespace nusselt::localpass {
 namespace {
 
+using cli_test::Quote;
+using cli_test::Result;
+using cli_test::RunCli;
+
 using hemisphere::ParallelRectangleFormFactor;
 using hemisphere::PerpendicularRectangleFormFactor;
 using robust::Vec3;
 using scene::test_util::ReadFile;
 using scene::test_util::TempDir;
 
-const std::string kCli = NUSSELT_CLI;
 const std::string kScenes = NUSSELT_SCENES_DIR;
 // The shared scenes are optional outside CI (cmake/NusseltScenes.cmake): without them the scene
 // tests skip, naming the missing file.
 const char* const kNoScenes = " not present (NUSSELT_SCENES_DIR: the shared scenes folder)";
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result RunCli(const TempDir& d, const std::string& args) {
-  const std::string out = d.Path("stdout.txt"), err = d.Path("stderr.txt");
-  const std::string cmd = "'" + kCli + "' " + args + " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  r.out = ReadFile(out);
-  r.err = ReadFile(err);
-  return r;
-}
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 std::string F(double v) {
   char buf[64];

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.h"
 #include "nusselt/localpass/image.h"
 #include "nusselt/octree/radiosity.h"
 #include "nusselt/octree/solution.h"
@@ -26,28 +27,12 @@
 namespace nusselt::localpass {
 namespace {
 
+using cli_test::Quote;
+using cli_test::Result;
+using cli_test::RunCli;
+
 using scene::test_util::ReadFile;
 using scene::test_util::TempDir;
-
-const std::string kCli = NUSSELT_CLI;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result RunCli(const TempDir& d, const std::string& args) {
-  const std::string out = d.Path("stdout.txt"), err = d.Path("stderr.txt");
-  const std::string cmd = "'" + kCli + "' " + args + " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  r.out = ReadFile(out);
-  r.err = ReadFile(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return r;
-}
 
 std::string Q(const std::string& s) { return "'" + s + "'"; }
 

@@ -49,12 +49,15 @@
 
 #include <glm/common.hpp>
 
+#include "harness_files.h"
 #include "nusselt/hemisphere/face_decomposition.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/robust/predicates.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/obj.h"
 #include "nusselt/scene/validate.h"
+
+extern const char nusselt::fuzz_support::kHarnessName[] = "obj_fuzzer";
 
 namespace {
 
@@ -63,33 +66,10 @@ namespace sc = nusselt::scene;
 using nusselt::robust::Sign;
 using nusselt::robust::Vec3;
 
-[[noreturn]] void Fail(const std::string& what) {
-  std::fprintf(stderr, "obj_fuzzer: %s\n", what.c_str());
-  std::abort();
-}
-void Expect(bool ok, const std::string& what) {
-  if (!ok) Fail(what);
-}
-
-// The per-process folder, removed at exit.
-const fs::path& Folder() {
-  static const fs::path dir = [] {
-    std::string t = (fs::temp_directory_path() / "obj_fuzzer.XXXXXX").string();
-    if (!mkdtemp(t.data())) Fail("cannot create a temporary folder");
-    std::atexit([] {
-      std::error_code ec;
-      fs::remove_all(Folder(), ec);
-    });
-    return fs::path(t);
-  }();
-  return dir;
-}
-
-void Write(const fs::path& p, std::string_view bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) Fail("cannot write " + p.string());
-}
+using nusselt::fuzz_support::Expect;
+using nusselt::fuzz_support::Fail;
+using nusselt::fuzz_support::Folder;
+using nusselt::fuzz_support::Write;
 
 // The first name of the first `mtllib` statement, if it is a plain file name.
 std::string MtlName(std::string_view obj) {

@@ -40,10 +40,13 @@
 
 #include <glm/common.hpp>
 
+#include "harness_files.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/robust/predicates.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/mitsuba.h"
+
+extern const char nusselt::fuzz_support::kHarnessName[] = "xml_fuzzer";
 
 namespace {
 
@@ -52,37 +55,10 @@ namespace sc = nusselt::scene;
 using nusselt::robust::Sign;
 using nusselt::robust::Vec3;
 
-[[noreturn]] void Fail(const std::string& what) {
-  std::fprintf(stderr, "xml_fuzzer: %s\n", what.c_str());
-  std::abort();
-}
-void Expect(bool ok, const std::string& what) {
-  if (!ok) Fail(what);
-}
-
-bool Finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-// The per-process folder, removed at exit.
-const fs::path& Folder() {
-  static const fs::path dir = [] {
-    std::string t = (fs::temp_directory_path() / "xml_fuzzer.XXXXXX").string();
-    if (!mkdtemp(t.data())) Fail("cannot create a temporary folder");
-    std::atexit([] {
-      std::error_code ec;
-      fs::remove_all(Folder(), ec);
-    });
-    return fs::path(t);
-  }();
-  return dir;
-}
-
-void Write(const fs::path& p, std::string_view bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) Fail("cannot write " + p.string());
-}
+using nusselt::fuzz_support::Expect;
+using nusselt::fuzz_support::Fail;
+using nusselt::fuzz_support::Folder;
+using nusselt::fuzz_support::Write;
 
 // Whether the input contains "internal:" (then a message may quote it).
 bool g_input_says_internal = false;
@@ -104,7 +80,8 @@ bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* sc
 
 void CheckScene(const sc::Scene& s) {
   for (const sc::Material& m : s.materials) {
-    Expect(Finite(m.reflectance) && Finite(m.emission), "non-finite reflectance or emission");
+    Expect(nusselt::robust::IsFinite(m.reflectance) && nusselt::robust::IsFinite(m.emission),
+           "non-finite reflectance or emission");
     for (int c = 0; c < 3; ++c) {
       Expect(m.reflectance[c] >= 0 && m.reflectance[c] <= 1, "reflectance outside [0, 1]");
       Expect(m.emission[c] >= 0, "negative emission");
@@ -114,7 +91,8 @@ void CheckScene(const sc::Scene& s) {
     const sc::Face& f = s.faces[k];
     const std::string name = "face " + std::to_string(k) + ": ";
     Expect(f.vertices.size() >= 3, name + "fewer than 3 vertices");
-    for (const Vec3& v : f.vertices) Expect(Finite(v), name + "non-finite vertex accepted");
+    for (const Vec3& v : f.vertices)
+      Expect(nusselt::robust::IsFinite(v), name + "non-finite vertex accepted");
     Expect(f.material >= -1 && f.material < static_cast<int>(s.materials.size()),
            name + "material index out of range");
     Expect(!f.where.file.empty() && f.where.line >= 1, name + "no file and line");
@@ -125,7 +103,9 @@ void CheckScene(const sc::Scene& s) {
   }
   if (s.camera) {
     const sc::Camera& c = *s.camera;
-    Expect(Finite(c.eye) && Finite(c.look_at) && Finite(c.up), "non-finite camera");
+    Expect(nusselt::robust::IsFinite(c.eye) && nusselt::robust::IsFinite(c.look_at) &&
+               nusselt::robust::IsFinite(c.up),
+           "non-finite camera");
     const Vec3 d = c.look_at - c.eye;
     const Vec3 x(d.y * c.up.z - d.z * c.up.y, d.z * c.up.x - d.x * c.up.z,
                  d.x * c.up.y - d.y * c.up.x);
@@ -150,7 +130,7 @@ Vec3 QueryPoint(const sc::Scene& s) {
   Vec3 x = mid;
   for (const Vec3& o : offsets) {
     x = mid + o * glm::max(half, Vec3(1e-3 * (half.x + half.y + half.z)));
-    if (!Finite(x)) continue;
+    if (!nusselt::robust::IsFinite(x)) continue;
     bool off = true;
     for (const sc::Face& f : s.faces) {
       bool in_plane = true;
@@ -168,14 +148,14 @@ Vec3 QueryPoint(const sc::Scene& s) {
 void CheckIrradiance(const sc::Scene& s) {
   if (s.faces.empty() || s.faces.size() > 64) return;
   const Vec3 x = QueryPoint(s);
-  if (!Finite(x)) return;
+  if (!nusselt::robust::IsFinite(x)) return;
   try {
     const sc::ExactScene scene(s, sc::DirectRadiosity(s));
     for (const Vec3& n : {Vec3(0.0, 0.0, 1.0), Vec3(0.3, -1.0, 0.2)}) {
       const sc::PointIrradiance r = sc::Irradiance(scene, x, n);
       Expect(r.covered >= -1e-12 && r.covered <= 1.0 + 1e-12,
              "covered out of [0, 1]: " + std::to_string(r.covered));
-      Expect(Finite(r.H), "H not finite");
+      Expect(nusselt::robust::IsFinite(r.H), "H not finite");
     }
   } catch (const nusselt::Error& e) {
     // Every face was validated by the reader, so nothing may be refused here.

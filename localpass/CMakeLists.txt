@@ -116,27 +116,39 @@ if(NUSSELT_BUILD_TESTS)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
   endforeach()
 
-  # Library and command tests (GoogleTest); the CLI tests run the built `nusselt`.
+  # Library tests (GoogleTest): the renderer's pieces without the command line. Labelled
+  # `library` like the other layers' unit tests, so that a sanitizer run can build and run just
+  # these (.ci/run).
   add_executable(nusselt_localpass_test
     test/bounded_gather_test.cc
     test/camera_test.cc
-    test/cli_errors_test.cc
-    test/export_cli_test.cc
     test/image_test.cc
-    test/irradiance_cli_test.cc
     test/raycast_test.cc
-    test/render_cli_test.cc
     test/render_test.cc)
   # test_files.h (temporary folders) is shared with scene/test.
   target_include_directories(nusselt_localpass_test PRIVATE ${PROJECT_SOURCE_DIR}/scene/test)
   target_link_libraries(nusselt_localpass_test PRIVATE nusselt_localpass nusselt_test_support
-                                                      nlohmann_json::nlohmann_json PNG::PNG
-                                                      GTest::gtest_main)
+                                                      PNG::PNG GTest::gtest_main)
   target_compile_definitions(nusselt_localpass_test PRIVATE
+    NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")
+  nusselt_target_options(nusselt_localpass_test)
+  gtest_discover_tests(nusselt_localpass_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS library)
+
+  # Command-line tests (GoogleTest): they run the built `nusselt`.
+  add_executable(nusselt_cli_test
+    test/cli_errors_test.cc
+    test/export_cli_test.cc
+    test/irradiance_cli_test.cc
+    test/render_cli_test.cc)
+  target_include_directories(nusselt_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/scene/test)
+  target_link_libraries(nusselt_cli_test PRIVATE nusselt_localpass nusselt_test_support
+                                                nlohmann_json::nlohmann_json PNG::PNG
+                                                GTest::gtest_main)
+  target_compile_definitions(nusselt_cli_test PRIVATE
     NUSSELT_CLI="$<TARGET_FILE:nusselt>"
     NUSSELT_SCENES_DIR="${NUSSELT_SCENES_DIR}")
-  add_dependencies(nusselt_localpass_test nusselt)
-  nusselt_target_options(nusselt_localpass_test)
+  add_dependencies(nusselt_cli_test nusselt)
+  nusselt_target_options(nusselt_cli_test)
   # NO_PRETTY_VALUES: the table rows of cli_errors_test.cc are named CliErrors/CliTable.Row/NAME.
-  gtest_discover_tests(nusselt_localpass_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  gtest_discover_tests(nusselt_cli_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endif()

@@ -35,5 +35,5 @@ if(NUSSELT_BUILD_TESTS)
   target_link_libraries(nusselt_robust_test PRIVATE nusselt_robust_internal nusselt_test_support PkgConfig::GMP
                                                  GTest::gtest_main)
   nusselt_target_options(nusselt_robust_test)
-  gtest_discover_tests(nusselt_robust_test DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(nusselt_robust_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS library)
 endif()

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -34,6 +33,27 @@ struct Query {
   throw Error(ErrorCode::kBadFile, file + ": " + why);
 }
 
+// Splits nlohmann::json's "... at line L, column C: REASON" into its three parts; false when the
+// message does not have that shape. (Hand-parsed: std::regex trips GCC 12's -Wmaybe-uninitialized
+// under the sanitizer flags.)
+bool SplitJsonPosition(const std::string& what, std::string& line, std::string& column,
+                       std::string& reason) {
+  const auto digits = [&](std::size_t at, std::string& out) {
+    std::size_t end = at;
+    while (end < what.size() && what[end] >= '0' && what[end] <= '9') ++end;
+    out = what.substr(at, end - at);
+    return end;
+  };
+  const std::size_t l = what.find("at line ");
+  if (l == std::string::npos) return false;
+  std::size_t at = digits(l + 8, line);
+  if (line.empty() || what.compare(at, 9, ", column ") != 0) return false;
+  at = digits(at + 9, column);
+  if (column.empty() || what.compare(at, 2, ": ") != 0) return false;
+  reason = what.substr(at + 2);
+  return true;
+}
+
 // The points file parsed as JSON; a syntax error is "PATH:LINE: ..." with the column and
 // nlohmann::json's reason, a file that stops early says so.
 nlohmann::json ParsePoints(const std::string& path) {
@@ -48,16 +68,15 @@ nlohmann::json ParsePoints(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     // e.what(): "[json.exception.parse_error.101] parse error at line L, column C: REASON".
     const std::string what = e.what();
-    static const std::regex kAt(R"(at line ([0-9]+), column ([0-9]+): (.*)$)");
-    std::smatch m;
-    if (!std::regex_search(what, m, kAt)) Bad(path, "invalid JSON: " + what);
-    const std::string where = path + ":" + m[1].str() + ": ";
+    std::string line, column, reason;
+    if (!SplitJsonPosition(what, line, column, reason)) Bad(path, "invalid JSON: " + what);
+    const std::string where = path + ":" + line + ": ";
     if (e.byte > text.size()) {
       throw Error(ErrorCode::kBadFile,
-                  where + "invalid JSON: the file ends in the middle (" + m[3].str() + ")");
+                  where + "invalid JSON: the file ends in the middle (" + reason + ")");
     }
     throw Error(ErrorCode::kBadFile,
-                where + "invalid JSON at column " + m[2].str() + ": " + m[3].str());
+                where + "invalid JSON at column " + column + ": " + reason);
   } catch (const nlohmann::json::exception& e) {
     // Not a syntax error: a number beyond the range of double ("number overflow parsing '1e400'").
     std::string what = e.what();

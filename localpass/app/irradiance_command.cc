@@ -75,8 +75,7 @@ nlohmann::json ParsePoints(const std::string& path) {
       throw Error(ErrorCode::kBadFile,
                   where + "invalid JSON: the file ends in the middle (" + reason + ")");
     }
-    throw Error(ErrorCode::kBadFile,
-                where + "invalid JSON at column " + column + ": " + reason);
+    throw Error(ErrorCode::kBadFile, where + "invalid JSON at column " + column + ": " + reason);
   } catch (const nlohmann::json::exception& e) {
     // Not a syntax error: a number beyond the range of double ("number overflow parsing '1e400'").
     std::string what = e.what();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <queue>
 #include <utility>
 #include <vector>
@@ -79,6 +80,17 @@ bool MeetsHull(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& lo, cons
   return true;
 }
 
+// Per channel, the point of [P, P + U] with the smallest worst-case relative error to any value
+// of the interval: 2 P (P + U) / (2 P + U), whose error is U / (2 P + U) relative
+// (bounded_gather.h); P when U = 0.
+Vec3 RelativeCentre(const Vec3& p, const Vec3& u) {
+  Vec3 m;
+  for (int k = 0; k < 3; ++k) {
+    m[k] = u[k] > 0.0 ? 2.0 * p[k] * (p[k] + u[k]) / (2.0 * p[k] + u[k]) : p[k];
+  }
+  return m;
+}
+
 class Pass {
  public:
   Pass(const octree::Octree& tree, const Vec3& x, const Vec3& n, const BoundedOptions& o)
@@ -94,6 +106,15 @@ class Pass {
                     static_cast<int>(i));
     }
     left_ = leaves_.size();
+    for (int k = 0; k < 3; ++k) {
+      std::vector<int>& order = by_radiosity_[static_cast<std::size_t>(k)];
+      order.resize(leaves_.size());
+      for (std::size_t i = 0; i < leaves_.size(); ++i) order[i] = static_cast<int>(i);
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return Radiosity(static_cast<std::size_t>(a))[k] >
+               Radiosity(static_cast<std::size_t>(b))[k];
+      });
+    }
     // Remaining leaves below every voxel (the leaf itself included), for pruning SolveVisibility.
     under_.assign(voxels_.size(), 0);
     asked_at_.assign(voxels_.size(), kNever);
@@ -128,8 +149,10 @@ class Pass {
       out_.remaining = Vec3(0.0);
       out_.H = out_.H_proj;
     } else {
-      out_.remaining = Remainder(ExactRemainingSum());
-      out_.H = out_.H_proj + 0.5 * out_.remaining;
+      out_.remaining =
+          o_.stop == StopRule::kGuaranteed ? GuaranteedRemainder() : Remainder(ExactRemainingSum());
+      out_.H = o_.stop == StopRule::kGuaranteed ? RelativeCentre(out_.H_proj, out_.remaining)
+                                                : out_.H_proj + 0.5 * out_.remaining;
     }
     return out_;
   }
@@ -149,6 +172,10 @@ class Pass {
     return heap_.empty() ? 0.0 : heap_.top().first;
   }
 
+  const Vec3& Radiosity(std::size_t i) const {
+    return voxels_[static_cast<std::size_t>(leaves_[i].voxel)].max_radiosity;
+  }
+
   // What the rule counts as left, from the sum of the remaining bounds.
   Vec3 Remainder(const Vec3& sum) {
     if (o_.stop == StopRule::kPaper) return glm::max(sum, Vec3(0.0)) * (1.0 - gatherer_.covered());
@@ -156,13 +183,36 @@ class Pass {
     return glm::min(glm::max(sum, Vec3(0.0)), Vec3(cap));
   }
 
+  // U of the guaranteed rule (bounded_gather.h), per channel k: the smallest, over j, of the
+  // j brightest remaining leaves' bounds summed plus the (j+1)-th largest ⌈B(v)⌉_k times the
+  // uncovered form factor; j = 0 and j = |R| are the two terms of the plain min. Widened by
+  // 2^-30 relative for the rounding of the sums.
+  Vec3 GuaranteedRemainder() const {
+    const double uncovered = Uncovered();
+    Vec3 u(0.0);
+    for (int k = 0; k < 3; ++k) {
+      double prefix = 0.0, best = std::numeric_limits<double>::infinity();
+      for (int i : by_radiosity_[static_cast<std::size_t>(k)]) {
+        if (state_[static_cast<std::size_t>(i)] != kRemaining) continue;
+        best = std::min(best, prefix + Radiosity(static_cast<std::size_t>(i))[k] * uncovered);
+        prefix += std::max(0.0, leaves_[static_cast<std::size_t>(i)].bound[k]);
+        if (prefix >= best) break;  // the prefix only grows
+      }
+      best = std::min(best, prefix);
+      u[k] = best * (1.0 + 0x1p-30);
+    }
+    return u;
+  }
+
+  // The stop test on a remainder, in every channel: paper, remainder < T H_proj; guaranteed,
+  // U (1 - T) <= 2 T H_proj, i.e. U / (2 H_proj + U) <= T (bounded_gather.h).
   bool Holds(const Vec3& remainder) const {
     const Vec3 h = gatherer_.H();
+    const double t = o_.tolerance;
     for (int k = 0; k < 3; ++k) {
-      const double limit = o_.tolerance * h[k];
-      if (o_.stop == StopRule::kPaper ? !(remainder[k] < limit) : !(remainder[k] <= limit)) {
-        return false;
-      }
+      const bool ok = o_.stop == StopRule::kPaper ? remainder[k] < t * h[k]
+                                                  : remainder[k] * (1.0 - t) <= 2.0 * t * h[k];
+      if (!ok) return false;
     }
     return true;
   }
@@ -178,6 +228,7 @@ class Pass {
   // The stop rule: a cheap test on the running sum, confirmed on a fresh sum (which then
   // replaces the running one).
   bool Stops() {
+    if (o_.stop == StopRule::kGuaranteed) return Holds(GuaranteedRemainder());
     if (!Holds(Remainder(remaining_.value()))) return false;
     const Vec3 fresh = ExactRemainingSum();
     remaining_ = Sum3();
@@ -271,6 +322,8 @@ class Pass {
   std::size_t left_ = 0;
   Sum3 remaining_;
   std::priority_queue<std::pair<double, int>> heap_;  // (⌈B(v)⌉ size, index in leaves_)
+  // Per channel k: indices in leaves_ by decreasing ⌈B(v)⌉_k (for GuaranteedRemainder).
+  std::array<std::vector<int>, 3> by_radiosity_;
   BoundedResult out_;
 };
 

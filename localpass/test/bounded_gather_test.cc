@@ -1,6 +1,6 @@
 // localpass/test/bounded_gather_test.cc — the error-bounded pass against the exact pass over the
 // same octree (octree::Gather, itself checked against brute force in octree_test.cc): tolerance 0
-// is exact to 1e-12; the guaranteed rule with the conservative bound stays within T/2 of exact
+// is exact to 1e-12; the guaranteed rule with the conservative bound stays within T of exact
 // at every point (the header's theorem), and no conservative bound is ever exceeded.
 #include "nusselt/localpass/bounded_gather.h"
 
@@ -134,9 +134,9 @@ TEST(BoundedGather, GuaranteedStopIsWithinTolerance) {
       const BoundedResult r = BoundedIrradiance(*lit.tree, x, n, o);
       EXPECT_EQ(r.bound_violations, 0u) << Where(x, n);
       for (int k = 0; k < 3; ++k) {
-        // The theorem: |H - H_exact| <= T/2 H_exact; 1e-12 relative for the measurement.
+        // The theorem: |H - H_exact| <= T H_exact; 1e-12 relative for the measurement.
         const double err = std::fabs(r.H[k] - exact.H[k]);
-        EXPECT_LE(err, (0.5 * t + 1e-12) * exact.H[k]) << "T = " << t << ", " << Where(x, n);
+        EXPECT_LE(err, (t + 1e-12) * exact.H[k]) << "T = " << t << ", " << Where(x, n);
         // The interval contains the exact value.
         EXPECT_LE(r.H_proj[k], exact.H[k] * (1 + 1e-12)) << Where(x, n);
         EXPECT_GE(r.H_proj[k] + r.remaining[k], exact.H[k] * (1 - 1e-12)) << Where(x, n);

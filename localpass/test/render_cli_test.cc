@@ -1,7 +1,7 @@
 // localpass/test/render_cli_test.cc — `nusselt render` and `nusselt merge` end to end on a small
 // OBJ room: bands merged equal one run byte for byte; the exact pass over the octree equals
 // `nusselt irradiance --brute-force`-style brute force (the irradiance command) at every pixel's
-// point to 1e-12; the guaranteed error-bounded pass stays within T/2 of the exact render at
+// point to 1e-12; the guaranteed error-bounded pass stays within T of the exact render at
 // every pixel; bad input fails with a message and leaves no output file.
 #include <sys/wait.h>
 
@@ -158,7 +158,7 @@ TEST(RenderCli, ExactPassEqualsBruteForceAtEveryPixel) {
   EXPECT_EQ(summary["gather"], "exact");
 }
 
-// The guaranteed rule with the conservative bound: every pixel's H within T/2 of the exact
+// The guaranteed rule with the conservative bound: every pixel's H within T of the exact
 // render's (bounded_gather.h), no bound exceeded. The global pass runs here (no --direct).
 TEST(RenderCli, GuaranteedPassIsWithinToleranceOfExact) {
   TempDir d;
@@ -178,8 +178,8 @@ TEST(RenderCli, GuaranteedPassIsWithinToleranceOfExact) {
     for (int col = 0; col < a.width(); ++col) {
       for (int k = 0; k < 3; ++k) {
         const double e = a.at(col, row)[k], g = b.at(col, row)[k];
-        // T/2 plus float rounding of both PFM values.
-        EXPECT_LE(std::fabs(g - e), (0.5 * t + 1e-6) * e) << "pixel " << col << "," << row;
+        // T plus float rounding of both PFM values.
+        EXPECT_LE(std::fabs(g - e), (t + 1e-6) * e) << "pixel " << col << "," << row;
         if (e > 0.0) worst = std::max(worst, std::fabs(g - e) / e);
       }
     }

@@ -38,22 +38,34 @@
 //
 // ## Stop rules (per RGB channel; "for every channel")
 //
-// `guaranteed` (ours). Let U = min(sum over v in R of ⌈B(x, v)⌉,
-//                                   max over v in R of ⌈B(v)⌉ * (1 - Covered + 2^-30)),
-// Covered the form factor of the covered region (the sum of the visible fragments' form
-// factors; 2^-30 covers its rounding). The pass stops when U <= Tolerance * H_proj and reports
-// the midpoint H = H_proj + U / 2 of the interval [H_proj, H_proj + U].
-// Theorem: with the conservative bound, |H - H_exact| <= (Tolerance / 2) * H_exact.
-// Proof. Every C(x, v) >= 0 (B >= 0, form factors >= 0). (a) C(x, v) <= ⌈B(x, v)⌉ (bounds.h:
-// conservative is a proven bound), so sum_R C <= sum_R ⌈B(x, v)⌉. (b) The visible parts of the
-// leaves of R lie in the uncovered region (the covered region is hidden by nearer surfaces,
-// above) and are disjoint, each radiates at most ⌈B(v)⌉, so sum_R C <= max_R ⌈B(v)⌉ *
-// FF(uncovered) = max_R ⌈B(v)⌉ (1 - Covered). So 0 <= H_exact - H_proj <= U, and
-// |H - H_exact| <= U / 2 <= (Tolerance / 2) H_proj <= (Tolerance / 2) H_exact. ∎
-// With eq7 (also a bound) the theorem holds too; with eq8 (not a bound, bounds.h) only (b)
-// keeps U an upper bound when it is the smaller term, and the theorem does not hold. All
-// statements are up to the rounding of the measured form factors (hemisphere/form_factor.h:
-// a few ulps relative), which the exact pass shares.
+// `guaranteed` (ours). Per channel, order the remaining leaves R by decreasing ⌈B(v)⌉ (eq. 5,
+// the largest radiosity below v) as v_1, v_2, ...; let
+//     U = min over j = 0..|R| of ( sum_{i <= j} ⌈B(x, v_i)⌉ + ⌈B(v_{j+1})⌉ * (1 - Covered) ),
+// with ⌈B(v_{|R|+1})⌉ = 0 and Covered the form factor of the covered region (the sum of the
+// visible fragments' form factors), 1 - Covered widened by 2^-30 and U by 2^-30 relative for
+// rounding. (j = 0 is "the brightest remaining radiosity times the uncovered form factor", j = |R|
+// the sum of all remaining bounds.) H_exact lies in [H_proj, H_proj + U] (below). The pass
+// reports, of that interval, the point with the smallest worst-case RELATIVE error,
+//     H = 2 H_proj (H_proj + U) / (2 H_proj + U)      (H_proj when U = 0),
+// whose relative error to any value of the interval is at most U / (2 H_proj + U); it stops when
+// that is <= Tolerance, i.e. when U (1 - Tolerance) <= 2 Tolerance H_proj. (The midpoint
+// H_proj + U / 2 has relative error up to U / (2 H_proj); it would need U <= 2 Tolerance H_proj,
+// a stricter rule for the same guarantee: 0.4 H_proj instead of 0.5 H_proj at Tolerance 0.2.)
+// Theorem: with the conservative bound, |H - H_exact| <= Tolerance * H_exact.
+// Proof. Every C(x, v) >= 0 (B >= 0, form factors >= 0). Fix j and split R into S = {v_1..v_j}
+// and the rest. (a) C(x, v) <= ⌈B(x, v)⌉ (bounds.h: conservative is a proven bound), so
+// sum_S C <= sum_S ⌈B(x, v)⌉. (b) The visible parts of the leaves of R \ S lie in the uncovered
+// region (the covered region is hidden by nearer surfaces, above) and are disjoint, and each
+// radiates at most ⌈B(v)⌉ <= ⌈B(v_{j+1})⌉, so sum_{R \ S} C <= ⌈B(v_{j+1})⌉ (1 - Covered).
+// Hence P = H_proj <= H_exact <= P + U. With M = 2 P (P + U) / (2 P + U): M - P = P U / (2 P + U)
+// and P + U - M = U (P + U) / (2 P + U). If H_exact <= M, |M - H_exact| <= M - P <= U / (2 P + U)
+// * P <= U / (2 P + U) * H_exact; else |M - H_exact| <= H_exact - M = H_exact (1 - M / H_exact)
+// <= H_exact (1 - M / (P + U)) = U / (2 P + U) * H_exact. And U / (2 P + U) <= Tolerance is the
+// stop condition. (When the pass ends on full coverage or with R empty, U = 0 and H = H_exact.) ∎
+// With eq7 (also a bound) the theorem holds too; with eq8 (not a bound, bounds.h) only the j = 0
+// term is an upper bound, and the theorem does not hold. All statements are up to the rounding
+// of the measured form factors (hemisphere/form_factor.h: a few ulps relative), which the exact
+// pass shares.
 //
 // `paper`: eq. (10) as printed, B_Octree * (1 - Covered) < Tolerance * H_proj, with
 // B_Octree = sum over v in R of ⌈B(x, v)⌉ (eq. 9 less the bounds of the leaves processed; the

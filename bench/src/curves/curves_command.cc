@@ -52,6 +52,11 @@ using localpass::Frame;
 using localpass::PixelResult;
 using Clock = std::chrono::steady_clock;
 
+// --quick (curves_command.h says why these): the image, and the octree's parameters as multiples
+// of OctreeParams' defaults.
+constexpr int kQuickWidth = 12, kQuickHeight = 9;
+constexpr double kQuickPatchSizeFactor = 4.0, kQuickEnergyThresholdFactor = 16.0;
+
 double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
@@ -160,7 +165,11 @@ class Progress {
   void Done() {
     if (on_) std::fprintf(stderr, "\r\033[K%d stages in %.1f s\n", stages_, Since(start_));
   }
+  // Empty when stderr is not a terminal: localpass::Render then runs the calling thread as a
+  // worker instead of polling every 100 ms, which would round every frame's time up to a multiple
+  // of 0.1 s (the Monte Carlo frames of a small image take less than that).
   std::function<void(std::size_t, std::size_t)> Callback() {
+    if (!on_) return {};
     return [this](std::size_t d, std::size_t t) { (*this)(d, t); };
   }
 
@@ -169,6 +178,62 @@ class Progress {
   bool on_ = false;
   std::string label_;
   Clock::time_point start_ = Clock::now(), stage_start_ = Clock::now();
+};
+
+// ---- Where the time goes ----
+
+// Wall time per stage, in the order run; the stages of one kind (every error-bounded frame, every
+// Monte Carlo frame, ...) also summed under their group, for run.json and the summary line.
+class StageTimes {
+ public:
+  // Starts stage `name` of group `group`, ending the one before.
+  void Start(const std::string& group, const std::string& name) {
+    End();
+    group_ = group;
+    name_ = name;
+    start_ = Clock::now();
+    open_ = true;
+  }
+  void End() {
+    if (!open_) return;
+    const double s = Since(start_);
+    stages_.push_back({{"group", group_}, {"stage", name_}, {"seconds", s}});
+    auto it = std::find_if(groups_.begin(), groups_.end(),
+                           [&](const auto& g) { return g.first == group_; });
+    if (it == groups_.end()) {
+      groups_.emplace_back(group_, std::make_pair(s, 1));
+    } else {
+      it->second.first += s;
+      ++it->second.second;
+    }
+    open_ = false;
+  }
+  json Stages() const { return stages_; }
+  json Groups() const {
+    json g = json::array();
+    for (const auto& [name, v] : groups_) {
+      g.push_back({{"group", name}, {"seconds", v.first}, {"stages", v.second}});
+    }
+    return g;
+  }
+  // "global pass 12.3 s, exact pass 1.2 s, error-bounded passes (12) 30.1 s, ..."
+  std::string Line() const {
+    std::string line;
+    for (const auto& [name, v] : groups_) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s%s%s %.1f s", line.empty() ? "" : ", ", name.c_str(),
+                    v.second > 1 ? (" (" + std::to_string(v.second) + ")").c_str() : "", v.first);
+      line += buf;
+    }
+    return line;
+  }
+
+ private:
+  json stages_ = json::array();
+  std::vector<std::pair<std::string, std::pair<double, int>>> groups_;
+  std::string group_, name_;
+  Clock::time_point start_ = Clock::now();
+  bool open_ = false;
 };
 
 // ---- The frame's figures ----
@@ -298,9 +363,9 @@ int ParseCurvesArgs(int argc, char** argv, CurvesOptions* o) {
   std::string tolerances, methods, rays;
   app.add_option("scene", o->scene, "Scene file (OBJ); default: --builtin living-room");
   app.add_option("--builtin", o->builtin, "Built-in scene NAME (living-room)");
-  app.add_option("--width", o->width, "Image width in pixels (default 160; --quick 20)")
+  app.add_option("--width", o->width, "Image width in pixels (default 160; --quick 12)")
       ->check(CLI::Range(1, 8192));
-  app.add_option("--height", o->height, "Image height in pixels (default 120; --quick 15)")
+  app.add_option("--height", o->height, "Image height in pixels (default 120; --quick 9)")
       ->check(CLI::Range(1, 8192));
   app.add_option("--tolerances", tolerances,
                  "Comma-separated tolerances (default 0.01,0.02,0.05,0.1,0.2,0.3,0.5)");
@@ -310,7 +375,10 @@ int ParseCurvesArgs(int argc, char** argv, CurvesOptions* o) {
   app.add_option("--mc-rays", rays,
                  "Comma-separated Monte Carlo rays per point, squares (default 4,16,...,4096)");
   app.add_option("--max-patch-size", o->max_patch_size,
-                 "Largest patch diagonal in scene units (default: the octree's, 1; --quick 2)")
+                 "Largest patch diagonal in scene units (default: the octree's, 1; --quick 4)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--energy-threshold", o->energy_threshold,
+                 "The octree's eq. 6 threshold (default: the octree's, 20; --quick 320)")
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", o->threads, "Threads (default 0: all hardware threads)")
       ->check(CLI::Range(0, 1024));
@@ -350,8 +418,8 @@ int ParseCurvesArgs(int argc, char** argv, CurvesOptions* o) {
 int RunCurves(const CurvesOptions& opt) {
   const Clock::time_point run_start = Clock::now();
   CurvesOptions o = opt;
-  if (o.width == 0) o.width = o.quick ? 20 : 160;
-  if (o.height == 0) o.height = o.quick ? 15 : 120;
+  if (o.width == 0) o.width = o.quick ? kQuickWidth : 160;
+  if (o.height == 0) o.height = o.quick ? kQuickHeight : 120;
   if (o.tolerances.empty()) {
     o.tolerances = o.quick ? std::vector<double>{0.1, 0.2, 0.5}
                            : std::vector<double>{0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5};
@@ -360,8 +428,8 @@ int RunCurves(const CurvesOptions& opt) {
     o.methods = {"eq7:paper", "eq8:paper", "conservative:paper", "conservative:guaranteed"};
   }
   if (o.mc_rays.empty()) {
-    o.mc_rays =
-        o.quick ? std::vector<int>{4, 16, 64} : std::vector<int>{4, 16, 64, 256, 1024, 4096};
+    o.mc_rays = o.quick ? std::vector<int>{16, 64, 256, 1024, 4096, 16384, 65536}
+                        : std::vector<int>{4, 16, 64, 256, 1024, 4096};
   }
   const int threads = o.threads > 0
                           ? o.threads
@@ -380,14 +448,20 @@ int RunCurves(const CurvesOptions& opt) {
   if (o.max_patch_size > 0.0) {
     defaults.max_patch_size = o.max_patch_size;
   } else if (o.quick) {
-    defaults.max_patch_size *= 2.0;
+    defaults.max_patch_size *= kQuickPatchSizeFactor;
   }
+  if (o.energy_threshold > 0.0) {
+    defaults.energy_threshold = o.energy_threshold;
+  } else if (o.quick) {
+    defaults.energy_threshold *= kQuickEnergyThresholdFactor;
+  }
+  const octree::OctreeParams paper_params;  // the full report's octree, for the report's note
   const double size = defaults.max_patch_size;
   const std::vector<double> scaling_sizes = o.quick
                                                 ? std::vector<double>{2.0 * size, size}
                                                 : std::vector<double>{2.0 * size, size, 0.5 * size};
-  const int scaling_w = o.quick ? 6 : 32, scaling_h = o.quick ? 4 : 24;
-  const int stride = o.quick ? 3 : 37;  // bound study: every stride-th pixel (odd: not one column)
+  const int scaling_w = o.quick ? 4 : 32, scaling_h = o.quick ? 3 : 24;
+  const int stride = o.quick ? 5 : 37;  // bound study: every stride-th pixel (odd: not one column)
 
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(o.out) / "error_maps", ec);
@@ -403,6 +477,7 @@ int RunCurves(const CurvesOptions& opt) {
   const int stages = 2 + static_cast<int>(methods.size() * o.tolerances.size() + o.mc_rays.size()) +
                      1 + 3 * static_cast<int>(scaling_sizes.size());
   Progress progress(stages);
+  StageTimes timing;
   json run;
   run["command"] = o.command_line;
   run["scene"] = source;
@@ -419,10 +494,13 @@ int RunCurves(const CurvesOptions& opt) {
 
   // 1. The global solution.
   progress.Stage("global pass");
+  timing.Start("global pass", "global pass");
   const Lit lit = Solve(scene, defaults, threads, &progress);
   const std::size_t patch_count = lit.octree->patches().size();
   run["octree"] = {{"max_patch_size", defaults.max_patch_size},
                    {"energy_threshold", defaults.energy_threshold},
+                   {"default_max_patch_size", paper_params.max_patch_size},
+                   {"default_energy_threshold", paper_params.energy_threshold},
                    {"max_level", defaults.max_level},
                    {"patches", patch_count},
                    {"voxels", lit.octree->voxels().size()},
@@ -441,6 +519,7 @@ int RunCurves(const CurvesOptions& opt) {
 
   // 2. The exact image.
   progress.Stage("exact pass");
+  timing.Start("exact pass", "exact pass");
   const localpass::OctreeGather exact_gather(lit.octree);
   const Frame exact = RenderWith(scene, raycaster, camera, exact_gather, threads, &progress);
   const std::vector<Vec3> exact_b = Image(exact);
@@ -471,6 +550,7 @@ int RunCurves(const CurvesOptions& opt) {
     for (std::size_t i = 0; i < o.tolerances.size(); ++i) {
       const double tol = o.tolerances[i];
       progress.Stage(m.name + " tolerance " + Num(tol));
+      timing.Start("error-bounded passes", m.name + " tolerance " + Num(tol));
       localpass::BoundedOptions bo;
       bo.tolerance = tol;
       bo.bound = m.bound;
@@ -508,8 +588,11 @@ int RunCurves(const CurvesOptions& opt) {
   for (std::size_t i = 0; i < o.mc_rays.size(); ++i) {
     const int n = o.mc_rays[i];
     progress.Stage("monte-carlo " + std::to_string(n) + " rays");
+    timing.Start("monte carlo", "monte-carlo " + std::to_string(n) + " rays");
     const MonteCarloGather gather(lit.octree, n);
-    const Frame f = RenderWith(scene, raycaster, camera, gather, threads, &progress);
+    // No progress callback even on a terminal: these frames are short, and Render's 100-ms polling
+    // would round their times up (Progress::Callback).
+    const Frame f = RenderWith(scene, raycaster, camera, gather, threads, nullptr);
     const std::vector<double> map = RelativeErrorMap(Image(f), exact_b);
     const ErrorStats e = Summarise(map);
     times.push_back(
@@ -524,6 +607,7 @@ int RunCurves(const CurvesOptions& opt) {
 
   // 5. The bound study.
   progress.Stage("bound study");
+  timing.Start("bound study", "bound study");
   json bounds;
   const Clock::time_point tb = Clock::now();
   const std::string ratios_csv = BoundStudy(
@@ -543,12 +627,15 @@ int RunCurves(const CurvesOptions& opt) {
     octree::OctreeParams p = defaults;
     p.max_patch_size = s;
     progress.Stage("scaling: global pass at patch size " + Num(s));
+    timing.Start("scaling", "global pass at patch size " + Num(s));
     const Lit l = s == size ? lit : Solve(scene, p, threads, &progress);
     const double pixels = static_cast<double>(scaling_w) * scaling_h;
     progress.Stage("scaling: exact at patch size " + Num(s));
+    timing.Start("scaling", "exact at patch size " + Num(s));
     const localpass::OctreeGather ex(l.octree);
     const Frame fe = RenderWith(scene, raycaster, small, ex, threads, &progress);
     progress.Stage("scaling: conservative:guaranteed 0.2 at patch size " + Num(s));
+    timing.Start("scaling", "conservative:guaranteed 0.2 at patch size " + Num(s));
     localpass::BoundedOptions bo;
     bo.tolerance = 0.2;
     const localpass::BoundedGather bg(l.octree, bo);
@@ -573,9 +660,19 @@ int RunCurves(const CurvesOptions& opt) {
   run["scaling"] = scaling;
   run["scaling_image"] = {scaling_w, scaling_h};
   progress.Done();
-  run["seconds_total"] = Since(run_start);
 
   const std::filesystem::path dir(o.out);
+  if (o.microbench && o.run_microbench) {
+    timing.Start("micro-benchmarks", "micro-benchmarks");
+    if (o.run_microbench((dir / "microbench.json").string(), o.quick) != 0) {
+      std::fprintf(stderr, "nusselt-bench: error: the micro-benchmarks failed\n");
+      return 1;
+    }
+  }
+  timing.End();
+  run["stages"] = timing.Stages();
+  run["stage_groups"] = timing.Groups();
+  run["seconds_total"] = Since(run_start);
   files.emplace_back((dir / "curves.csv").string(), CurvesCsv(rows));
   files.emplace_back((dir / "curves.json").string(), CurvesJson(rows));
   files.emplace_back((dir / "error_vs_time.csv").string(), TimesCsv(times));
@@ -584,12 +681,7 @@ int RunCurves(const CurvesOptions& opt) {
   files.emplace_back((dir / "run.json").string(), run.dump(2) + "\n");
   localpass::WriteFilesAtomically(files);
 
-  if (o.microbench && o.run_microbench) {
-    if (o.run_microbench((dir / "microbench.json").string(), o.quick) != 0) {
-      std::fprintf(stderr, "nusselt-bench: error: the micro-benchmarks failed\n");
-      return 1;
-    }
-  }
+  const Clock::time_point report_start = Clock::now();
   if (o.report) {
     // Run without a shell (no quoting of DIR): /usr/bin/python3 SCRIPT DIR.
     std::string python = "/usr/bin/python3", script = NUSSELT_BENCH_REPORT_SCRIPT;
@@ -608,6 +700,12 @@ int RunCurves(const CurvesOptions& opt) {
   }
   std::printf("%s: %zu curve rows, %zu Monte Carlo runs, %.1f s\n", dir.string().c_str(),
               rows.size(), o.mc_rays.size(), Since(run_start));
+  // Where the time went (also in run.json: stages, stage_groups).
+  if (o.report) {
+    std::printf("stages: %s, report %.1f s\n", timing.Line().c_str(), Since(report_start));
+  } else {
+    std::printf("stages: %s\n", timing.Line().c_str());
+  }
   return 0;
 }
 

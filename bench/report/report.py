@@ -161,9 +161,31 @@ def loglog_interp(xs, ys, x):
     return math.exp(a + b * math.log(x)), "extrapolated"
 
 
+def tail_power_law(ns, errs):
+    """The power law e = e_last (n / n_last)^b through Monte Carlo's last two runs, b clamped to
+    <= 0 (its expected error does not grow with N): the regime a longer run continues, where the
+    least-squares fit over all runs would carry the steeper fall of its first, noise-dominated
+    ray counts. Returns (n_last, e_last, b)."""
+    (n0, e0), (n1, e1) = sorted(zip(ns, errs))[-2:]
+    b = (math.log(e1) - math.log(e0)) / (math.log(n1) - math.log(n0)) if n1 > n0 else 0.0
+    return n1, e1, min(b, 0.0)
+
+
+def mc_error_at(ns, errs, n):
+    """Monte Carlo's error at n rays: log-log interpolation between its runs, beyond the largest
+    by tail_power_law, below the smallest by the least-squares power law. Returns (e, how)."""
+    if n > max(ns):
+        n1, e1, b = tail_power_law(ns, errs)
+        return e1 * (n / n1) ** b, (f"extrapolated beyond its largest N ({int(n1)}) along its last "
+                                    f"two runs (N^{b:.2f})")
+    return loglog_interp(ns, errs, n)
+
+
 def equal_time(t):
-    """At the wall time of conservative:guaranteed at the tolerance nearest 0.2: its max error,
-    Monte Carlo's max error at that time, their ratio, and the N Monte Carlo needs."""
+    """At the wall time T of conservative:guaranteed at the tolerance nearest 0.2: its max error E,
+    Monte Carlo's max error at time T on its error-vs-time curve (log-log), their ratio, and the N
+    Monte Carlo needs to reach E (on its error-vs-N curve, log-log). None without a guaranteed row
+    or with fewer than two Monte Carlo runs."""
     g = rows_of(t["curves"], GUARANTEED)
     mc = sorted((r for r in t["times"] if r["method"] == "monte-carlo"),
                 key=lambda r: r["parameter"])
@@ -172,21 +194,39 @@ def equal_time(t):
         return None
     ref = min(g, key=lambda r: abs(r["tolerance"] - 0.2))
     T, E = ref["seconds"], ref["max_rel_error"]
-    # Monte Carlo's time is linear in N (one ray cast per sample): seconds = c N, c fitted over all
-    # runs (robust to the timing noise of short runs); its error at time T is its error at
-    # N_T = T / c, interpolated (or extrapolated by the power law) over the ray counts.
-    c = sum(r["seconds"] for r in mc) / sum(r["parameter"] for r in mc)
-    n_t = T / c
-    mc_err, how_t = loglog_interp([r["parameter"] for r in mc], [r["max_rel_error"] for r in mc],
-                                  n_t)
-    mc_mean, _ = loglog_interp([r["parameter"] for r in mc],
-                               [max(r["mean_rel_error"], 1e-300) for r in mc], n_t)
-    res = {"tolerance": ref["tolerance"], "seconds": T, "max_error": E, "n_at_time": n_t,
-           "mean_error": ref["mean_rel_error"], "mc_max_error": mc_err, "mc_mean_error": mc_mean,
-           "time_how": how_t, "mc": mc}
-    res["ratio"] = mc_err / E if E > 0 else math.inf
+    secs = [r["seconds"] for r in mc]
     ns = [r["parameter"] for r in mc]
     errs = [r["max_rel_error"] for r in mc]
+    # Monte Carlo's max error at time T. Within the time span of its runs (and when its times grow
+    # with N, i.e. are not all overhead), piecewise-linear in (log seconds, log error) between
+    # them. Outside it, or when short runs are dominated by the frame's fixed cost (primary rays,
+    # threads) so that time says little about N: the affine time model seconds = a + c N (least
+    # squares over the runs; one ray cast per sample), N_T = (T - a) / c, and the error at N_T on
+    # the error-vs-N curve (interpolated, else the least-squares power law); the report says which.
+    increasing = all(s1 > s0 for s0, s1 in zip(secs, secs[1:]))
+    if increasing and secs[0] <= T <= secs[-1]:
+        mc_err, _ = loglog_interp(secs, errs, T)
+        mc_mean, _ = loglog_interp(secs, [max(r["mean_rel_error"], 1e-300) for r in mc], T)
+        n_t, _ = loglog_interp(secs, ns, T)
+        how_t = "interpolated in log-log on its error-vs-time curve"
+    else:
+        mn, ms = sum(ns) / len(ns), sum(secs) / len(secs)
+        snn = sum((n - mn) ** 2 for n in ns)
+        c = sum((n - mn) * (x - ms) for n, x in zip(ns, secs)) / snn if snn > 0 else 0.0
+        if c <= 0:
+            c = ms / mn
+        a0 = max(0.0, ms - c * mn)
+        n_t = max((T - a0) / c, ns[0] if T < a0 else 1.0)
+        mc_err, how_n = mc_error_at(ns, errs, n_t)
+        mc_mean, _ = mc_error_at(ns, [max(r["mean_rel_error"], 1e-300) for r in mc], n_t)
+        how_t = (f"from the time model seconds = {a0:.3g} + {c:.3g} N (least squares over its "
+                 f"runs), at N = {n_t:,.0f}, {how_n} in log-log on its error-vs-N curve"
+                 + (" (T is below its fixed cost: taken at its smallest N, in its favour)"
+                    if T < a0 else ""))
+    res = {"tolerance": ref["tolerance"], "seconds": T, "max_error": E, "n_at_time": n_t,
+           "mean_error": ref["mean_rel_error"], "mc_max_error": mc_err, "mc_mean_error": mc_mean,
+           "time_how": how_t, "mc_seconds_range": [min(secs), max(secs)]}
+    res["ratio"] = mc_err / E if E > 0 else math.inf
     a, b = loglog_fit(ns, errs)
     res["mc_slope"] = b
     if E <= 0:
@@ -200,16 +240,49 @@ def equal_time(t):
                 res["n_needed"] = math.exp(math.log(n0) + f * (math.log(n1) - math.log(n0)))
                 break
         else:
-            res["n_needed"] = ns[0]
+            res["n_needed"] = next(n for n, e in pts if e <= E)
         res["n_how"] = "interpolated between the measured ray counts"
-    elif b < 0:
-        res["n_needed"] = math.exp((math.log(E) - a) / b)
-        res["n_how"] = (f"extrapolated with the fitted power law max error ~ N^{b:.2f} beyond the "
-                        f"largest N measured ({int(ns[-1])})")
     else:
-        res["n_needed"], res["n_how"] = math.inf, "Monte Carlo's max error does not fall with N"
-    res["n_seconds"] = c * res["n_needed"] if math.isfinite(res["n_needed"]) else math.inf
+        n1, e1, bt = tail_power_law(ns, errs)
+        if bt < 0:
+            res["n_needed"] = n1 * (E / e1) ** (1.0 / bt)
+            res["n_how"] = (f"extrapolated beyond the largest N measured ({int(n1)}) along its "
+                            f"last two runs, max error ~ N^{bt:.2f}")
+        else:
+            res["n_needed"], res["n_how"] = math.inf, (
+                f"never, on these runs: its max error does not fall between its last two ray "
+                f"counts ({pct(e1)} at N = {int(n1)})")
+    if math.isfinite(res["n_needed"]):
+        # Time is affine in N (one ray cast per sample): beyond the runs, the last one scaled.
+        res["n_seconds"] = (loglog_interp(ns, secs, res["n_needed"])[0]
+                            if res["n_needed"] <= ns[-1] else secs[-1] * res["n_needed"] / ns[-1])
+    else:
+        res["n_seconds"] = math.inf
+    res["holds"] = res["ratio"] > 1
     return res
+
+
+def equal_time_json(eq):
+    """equal_time's result as the JSON object of equal_time.json (infinities as null)."""
+    if eq is None:
+        return {"computed": False,
+                "why": "no conservative:guaranteed row or fewer than two Monte Carlo runs"}
+    fin = lambda x: x if math.isfinite(x) else None
+    return {"computed": True,
+            "method": GUARANTEED, "tolerance": eq["tolerance"],
+            "seconds": eq["seconds"], "max_rel_error": eq["max_error"],
+            "mean_rel_error": eq["mean_error"],
+            "mc_max_rel_error_at_seconds": eq["mc_max_error"],
+            "mc_mean_rel_error_at_seconds": eq["mc_mean_error"],
+            "mc_rays_at_seconds": eq["n_at_time"],
+            "mc_at_seconds_how": eq["time_how"],
+            "mc_seconds_measured": eq["mc_seconds_range"],
+            "ratio_mc_over_bounded": fin(eq["ratio"]),
+            "mc_rays_for_same_max_error": fin(eq["n_needed"]),
+            "mc_rays_for_same_max_error_how": eq["n_how"],
+            "mc_seconds_for_same_max_error": fin(eq["n_seconds"]),
+            "mc_max_error_slope_in_n": eq["mc_slope"],
+            "bounded_lower_max_error_at_equal_time": eq["holds"]}
 
 
 # ---- Plots ----
@@ -404,6 +477,28 @@ def report(d, t, checks):
                         f"{run['radiosity']['seconds_total']:.1f} s"],
         ["whole run", f"{run['seconds_total']:.1f} s"],
     ]))
+    o = run["octree"]
+    if run.get("quick"):
+        L.append(f"\n**This is a --quick run** (CI's size): a {run['width']} x {run['height']} "
+                 f"image, {len(run['tolerances'])} tolerances, and a coarser octree than the full "
+                 f"report's: max patch size {o['max_patch_size']:g} m and energy threshold "
+                 f"{o['energy_threshold']:g} (the defaults are {o.get('default_max_patch_size', 1):g} m "
+                 f"and {o.get('default_energy_threshold', 20):g}), so {o['patches']:,} patches in "
+                 f"{o['voxels']:,} voxels. With so few voxels the error-bounded pass has little to "
+                 "skip: its figures show that the tables and checks work, not the paper's "
+                 "savings; run the full report for those.\n")
+    elif (o["max_patch_size"], o["energy_threshold"]) != (o.get("default_max_patch_size", 1.0),
+                                                          o.get("default_energy_threshold", 20.0)):
+        L.append(f"\nThe octree is not the default: max patch size {o['max_patch_size']:g} m, "
+                 f"energy threshold {o['energy_threshold']:g}.\n")
+    if run.get("stage_groups"):
+        total = run["seconds_total"]
+        L.append("\nWhere the wall time of this run went (run.json `stages` has every stage; the "
+                 "report script's own time is not in it):\n")
+        L.append(table(["stage", "runs", "seconds", "share"],
+                       [[g["group"], g["stages"], f"{g['seconds']:.1f}",
+                         pct(g["seconds"] / total) if total > 0 else "-"]
+                        for g in run["stage_groups"]]))
     L.append("\nErrors are per pixel, relative to the exact image B = E + rho H where it is > 0 "
              "(the largest over the channels), over the pixels that see a surface. Times are the "
              "wall time of the frame's pixels (the global pass, octree and ray-casting structures "
@@ -451,8 +546,8 @@ def report(d, t, checks):
                  f"the max error stays at or below the tolerance at every tolerance "
                  f"({'it does' if checks and checks[0][1] else 'it does NOT'}; the closest is "
                  f"{pct(worst['max_rel_error'])} at tolerance {worst['tolerance']:g}: the "
-                 "theorem of bounded_gather.h bounds the error of H by half the tolerance, and "
-                 "the image error rho dH / (E + rho H) by the same).\n")
+                 "theorem of bounded_gather.h bounds the relative error of H by the tolerance, "
+                 "and the image error rho dH / (E + rho H) <= dH / H by the same).\n")
     over = [r for r in curves if r["stop"] == "paper" and r["max_rel_error"] > r["tolerance"]]
     L.append("**The paper's stop rule.** " + (
         "It exceeded the tolerance in " + ", ".join(
@@ -496,18 +591,21 @@ def report(d, t, checks):
                  f"{eq['n_seconds']:.3g} s for this frame)") if math.isfinite(eq["n_needed"]) \
             else eq["n_how"]
         L.append(f"\nAt the wall time of conservative:guaranteed at tolerance {eq['tolerance']:g} "
-                 f"({eq['seconds']:.2f} s) its max error is {pct(eq['max_error'])} (mean "
-                 f"{pct(eq['mean_error'])}); Monte Carlo's at the same time is "
-                 f"{pct(eq['mc_max_error'])} (mean {pct(eq['mc_mean_error'])}; in that time it casts "
-                 f"about {eq['n_at_time']:,.0f} rays per pixel at the measured "
-                 f"{eq['seconds'] / eq['n_at_time']:.3g} s of frame time per ray per pixel, "
-                 f"its error there {eq['time_how']} in log-log over its ray counts): "
-                 f"**Monte Carlo's max error is "
-                 f"{eq['ratio']:.3g} times the error-bounded pass's**. Monte Carlo's max error "
-                 f"falls as N^{eq['mc_slope']:.2f} (the standard error of a mean falls as "
-                 f"N^-0.5); to reach {pct(eq['max_error'])} it needs {n_txt}. The issue asks "
-                 f"for the error-bounded pass to have the lower max error at equal time: "
-                 f"{'it does' if eq['ratio'] > 1 else '**it does NOT** on this run'}.\n")
+                 f"({eq['seconds']:.3g} s) its max error is {pct(eq['max_error'])} (mean "
+                 f"{pct(eq['mean_error'])}). Monte Carlo's max error at the same time is "
+                 f"{pct(eq['mc_max_error'])} (mean {pct(eq['mc_mean_error'])}), "
+                 f"{eq['time_how']} (its runs took "
+                 f"{eq['mc_seconds_range'][0]:.3g} to {eq['mc_seconds_range'][1]:.3g} s; in "
+                 f"{eq['seconds']:.3g} s it would cast about {eq['n_at_time']:,.0f} rays per "
+                 f"pixel): **Monte Carlo's max error is {eq['ratio']:.3g} times the "
+                 f"error-bounded pass's**. Monte Carlo's max error falls as "
+                 f"N^{eq['mc_slope']:.2f} (the standard error of a mean falls as N^-0.5); to "
+                 f"reach {pct(eq['max_error'])} it needs {n_txt}. The issue asks for the "
+                 f"error-bounded pass to have the lower max error at equal time: "
+                 f"{'it does on this run' if eq['holds'] else '**it does NOT** on this run'}. "
+                 "The same figures are in equal_time.json.\n")
+    else:
+        L.append("\nNo equal-time comparison: " + equal_time_json(None)["why"] + ".\n")
     L.append("Error maps at the tolerance nearest 0.2 (per-pixel relative error, heat map with "
              "its colour bar):\n")
     for name in sorted(os.listdir(os.path.join(d, "error_maps"))):
@@ -606,6 +704,9 @@ def main(argv):
     if len(argv) == 2:
         plots(d, t)
         report(d, t, checks)
+        with open(os.path.join(d, "equal_time.json"), "w") as f:
+            json.dump(equal_time_json(equal_time(t)), f, indent=2)
+            f.write("\n")
         for name in ("curves.png", "error_vs_time.png", "bound_ratios.png", "scaling.png"):
             png_ok(os.path.join(d, name))
     failed = [n for n, ok, _ in checks if not ok]

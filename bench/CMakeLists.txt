@@ -64,6 +64,12 @@ if(NUSSELT_BUILD_TESTS)
   nusselt_target_options(nusselt_bench_curves_test)
   gtest_discover_tests(nusselt_bench_curves_test DISCOVERY_TIMEOUT 60)
 
+  # scripts/check_report.py (what CI runs on the --quick report) accepts a well-formed report and
+  # rejects each defect it promises to catch.
+  add_test(NAME bench.check_report
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/check_report_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/check_report.py)
+
   # The command line: usage errors exit 2 and name the option; a missing scene exits 1.
   set(_curves_fail ${PROJECT_SOURCE_DIR}/localpass/test/expect_failure.cmake)
   add_test(NAME bench.curves_bad_tolerance

@@ -10,8 +10,9 @@
 # 2. configures and builds nusselt-bench in the release preset (build/release),
 # 3. runs `nusselt-bench curves --builtin living-room --width 160 --height 120 --out DIR`
 #    (--quick: its CI size), default DIR build/report (build/report-quick with --quick),
-# 4. checks the tables (bench/report/report.py DIR --check: they exist, parse and hold the
-#    must-show properties).
+# 4. checks the report (scripts/check_report.py DIR: every file exists and parses, the PNGs are
+#    valid, conservative:guaranteed holds max_rel_error <= tolerance and a non-increasing
+#    patches_projected_fraction); exit 1 when it does not. CI runs `report.sh --quick`.
 # NUSSELT_JOBS sets the build parallelism (default: the number of cores).
 set -euo pipefail
 
@@ -42,5 +43,5 @@ size=(--width 160 --height 120)
 start=$SECONDS
 build/release/bench/nusselt-bench curves --builtin living-room "${size[@]}" "${quick[@]}" \
   --out "$out" "${extra[@]}"
-/usr/bin/python3 bench/report/report.py "$out" --check
+/usr/bin/python3 scripts/check_report.py "$out"
 echo "report.sh: $out/report.md in $((SECONDS - start)) s"

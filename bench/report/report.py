@@ -246,8 +246,9 @@ def equal_time(t):
         n1, e1, bt = tail_power_law(ns, errs)
         if bt < 0:
             res["n_needed"] = n1 * (E / e1) ** (1.0 / bt)
-            res["n_how"] = (f"extrapolated beyond the largest N measured ({int(n1)}) along its "
-                            f"last two runs, max error ~ N^{bt:.2f}")
+            res["n_how"] = (f"not reached by the largest N measured ({int(n1)}, max error "
+                            f"{pct(e1)}); extrapolated along its last two runs, max error ~ "
+                            f"N^{bt:.2f}")
         else:
             res["n_needed"], res["n_how"] = math.inf, (
                 f"never, on these runs: its max error does not fall between its last two ray "
@@ -259,6 +260,14 @@ def equal_time(t):
     else:
         res["n_seconds"] = math.inf
     res["holds"] = res["ratio"] > 1
+    # A max error that all but stops falling (an unbiased estimator's falls as N^-0.5, by half
+    # over the last 4x of N): at the worst pixel Monte Carlo converges to something other than
+    # the exact image (a bias of one of the two there).
+    means = [max(r["mean_rel_error"], 1e-300) for r in mc]
+    _, _, b_max = tail_power_law(ns, errs)
+    _, _, b_mean = tail_power_law(ns, means)
+    res["mc_max_error_stalls"] = b_max > -0.15
+    res["mc_tail_slopes"] = [b_max, b_mean]
     return res
 
 
@@ -282,6 +291,8 @@ def equal_time_json(eq):
             "mc_rays_for_same_max_error_how": eq["n_how"],
             "mc_seconds_for_same_max_error": fin(eq["n_seconds"]),
             "mc_max_error_slope_in_n": eq["mc_slope"],
+            "mc_max_error_stalls": eq["mc_max_error_stalls"],
+            "mc_last_two_runs_slopes_max_mean": eq["mc_tail_slopes"],
             "bounded_lower_max_error_at_equal_time": eq["holds"]}
 
 
@@ -604,6 +615,13 @@ def report(d, t, checks):
                  f"error-bounded pass to have the lower max error at equal time: "
                  f"{'it does on this run' if eq['holds'] else '**it does NOT** on this run'}. "
                  "The same figures are in equal_time.json.\n")
+        if eq["mc_max_error_stalls"]:
+            L.append(f"**Monte Carlo's max error stalls**: over its last two ray counts it falls as "
+                     f"N^{eq['mc_tail_slopes'][0]:.2f} while its mean error falls as "
+                     f"N^{eq['mc_tail_slopes'][1]:.2f}. At the worst pixel it seems to converge "
+                     "to something other than the exact image: a bias of the Monte Carlo gather or "
+                     "of the exact pass there (the error map of the largest N shows where), which "
+                     "decides the equal-time comparison and is to be looked into.\n")
     else:
         L.append("\nNo equal-time comparison: " + equal_time_json(None)["why"] + ".\n")
     L.append("Error maps at the tolerance nearest 0.2 (per-pixel relative error, heat map with "

@@ -322,9 +322,9 @@ def plots(d, t):
     tmax = max(100 * r["tolerance"] for r in curves)
     a2.plot([0, tmax], [0, tmax], "k:", lw=1, label="error = tolerance")
     a1.set_xlabel("tolerance (%)")
-    # GatherStats::patches_projected counts the convex pieces taken from the BSP (gather.h): a
-    # patch split there counts once per piece, so the share can pass 100 %.
-    a1.set_ylabel(f"patch pieces projected per pixel (% of the {patches:,} patches)")
+    # GatherStats::patches_projected counts distinct patches taken from the leaves' BSPs
+    # (octree/gather.h), however many pieces the BSP split them into.
+    a1.set_ylabel(f"patches projected per pixel (% of the {patches:,} patches)")
     a1.set_title("Patches projected per pixel")
     a2.set_xlabel("tolerance (%)")
     a2.set_ylabel("max relative image error (%)")

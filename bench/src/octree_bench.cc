@@ -40,7 +40,7 @@ void Gather(benchmark::State& state, const scene::Scene& scene) {
     full += g.fully_covered;
     leaves += g.voxels_projected;
     skipped += g.voxels_skipped;
-    pieces += g.patches_projected;
+    pieces += g.pieces_projected;
     i = (i + 1) % points.size();
   }
   const double c = calls ? static_cast<double>(calls) : 1.0;

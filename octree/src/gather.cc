@@ -92,6 +92,7 @@ VoxelContribution Gatherer::ProjectLeaf(int v, std::vector<PatchContribution>* p
   std::map<std::pair<int, int>, CompensatedSum> per_patch;
   const std::vector<Octree::CullCell>& cells = octree.Cells(v);
   // The cells front to back (octree.h: CullCell), those whose content is hidden skipped.
+  std::vector<int> taken;  // patch ids of the pieces taken (counted once each below)
   std::vector<int>& stack = s_->cell_stack;
   stack.assign(1, 0);
   while (!stack.empty() && !s_->cover.FullyCovered()) {
@@ -110,8 +111,9 @@ VoxelContribution Gatherer::ProjectLeaf(int v, std::vector<PatchContribution>* p
       continue;
     }
     cell.scene->bsp().FrontToBack(x, [&](const hemisphere::ScenePolygon& piece) {
-      ++out.patches_projected;
+      ++out.pieces_projected;
       const int id = cell.patches[static_cast<std::size_t>(piece.id)];
+      taken.push_back(id);
       const Patch& patch = octree.patches()[static_cast<std::size_t>(id)];
       if (patch.face == s_->exclude_face) return true;
       // The side rules of scene::Irradiance (exact_scene.cc): decided on the piece's plane triple;
@@ -143,6 +145,9 @@ VoxelContribution Gatherer::ProjectLeaf(int v, std::vector<PatchContribution>* p
       return !s_->cover.FullyCovered();
     });
   }
+  std::sort(taken.begin(), taken.end());
+  out.patches_projected =
+      static_cast<std::size_t>(std::unique(taken.begin(), taken.end()) - taken.begin());
   out.form_factor = ff.value();
   out.H = Vec3(h[0].value(), h[1].value(), h[2].value());
   if (patches != nullptr) {
@@ -174,6 +179,7 @@ GatherResult Gather(const Octree& octree, const Vec3& x, const Vec3& n,
     const VoxelContribution c = g.ProjectLeaf(v, options.want_patches ? &patches : nullptr);
     ++out.voxels_projected;
     out.patches_projected += c.patches_projected;
+    out.pieces_projected += c.pieces_projected;
     if (options.want_voxels) out.voxels.push_back(c);
     return g.FullyCovered() ? Visit::kStop : Visit::kDescend;
   });

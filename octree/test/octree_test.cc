@@ -187,6 +187,11 @@ TEST(Octree, GatherEqualsBruteForce) {
       }
     }
     EXPECT_NEAR(sum.x, g.H.x, 1e-12 * g.H.x);
+    // Patches are counted once however many BSP pieces they were taken as, and at most once per
+    // patch of the scene; every piece belongs to a patch the gather counted.
+    EXPECT_LE(g.patches_projected, o.patches().size()) << i;
+    EXPECT_LE(g.patches_projected, g.pieces_projected) << i;
+    EXPECT_EQ(g.patches_projected == 0, g.pieces_projected == 0) << i;
   }
 }
 

@@ -47,7 +47,7 @@ namespace nusselt::localpass {
 
 // What one gather reports besides H. Counts are of what this point's pass did.
 struct GatherStats {
-  double patches_projected = 0;  // convex pieces taken from a BSP (projected, culled or edge-on)
+  double patches_projected = 0;  // distinct patches taken from the leaves (octree/gather.h)
   double voxels_projected = 0;   // octree leaves whose patches were projected (0: brute force)
   double voxels_covered = 0;     // voxels skipped because their silhouette was covered
   double covered = 0;            // form factor of the covered region (1: hemisphere covered)

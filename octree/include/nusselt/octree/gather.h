@@ -47,10 +47,14 @@ struct GatherOptions {
 };
 
 struct VoxelContribution {
-  int voxel = -1;                     // leaf index in Octree::voxels()
-  Vec3 H{0.0};                        // sum of B_s FF of its visible fragments: C(x, v) of bounds.h
-  double form_factor = 0.0;           // sum of FF of its visible fragments
-  std::size_t patches_projected = 0;  // convex pieces taken from its BSP
+  int voxel = -1;            // leaf index in Octree::voxels()
+  Vec3 H{0.0};               // sum of B_s FF of its visible fragments: C(x, v) of bounds.h
+  double form_factor = 0.0;  // sum of FF of its visible fragments
+  // Patches (of Octree::patches()) with at least one convex piece taken from the leaf's BSP
+  // (projected, culled as back-facing or edge-on), and the pieces taken. A patch lies in one
+  // leaf, so the patch counts of different leaves add up to distinct patches.
+  std::size_t patches_projected = 0;
+  std::size_t pieces_projected = 0;
 };
 
 struct PatchContribution {
@@ -62,7 +66,8 @@ struct PatchContribution {
 struct GatherResult {
   Vec3 H{0.0};                             // eq. 4, RGB, units of B
   double covered = 0.0;                    // sum of the form factors of all visible fragments
-  std::size_t patches_projected = 0;       // convex pieces taken (projected, culled or edge-on)
+  std::size_t patches_projected = 0;       // distinct patches taken (VoxelContribution)
+  std::size_t pieces_projected = 0;        // their convex pieces taken
   std::size_t voxels_projected = 0;        // leaves whose pieces were taken
   std::size_t voxels_skipped = 0;          // voxels (any level) skipped as covered
   bool fully_covered = false;              // the hemisphere was topologically covered

@@ -2,14 +2,16 @@
 #
 # The repository root is added as a subdirectory (EXCLUDE_FROM_ALL: only what the module needs is
 # built; tests, verify/ and bench/ off), so the module links the same static libraries
-# nusselt::robust, ::hemisphere, ::scene and ::octree as every other user. At run time the module needs
-# Debian's GMP (libgmp.so) and the C++ runtime only:
+# nusselt::robust, ::hemisphere, ::scene, ::octree and ::localpass as every other user. At run time
+# the module needs Debian's GMP (libgmp.so) and the C++ runtime only:
 #   - the nusselt libraries are static archives (position-independent code);
 #   - Debian ships tinyobjloader as a shared library only, so this build compiles its
 #     implementation from Debian's header (src/tinyobjloader.cc) into a static archive and
 #     defines the imported targets the scene/ build asks for as aliases of it (the package's
 #     export file then sees them defined and adds nothing);
-#   - pugixml is linked from Debian's static archive (pugixml::static).
+#   - pugixml is linked from Debian's static archive (pugixml::static);
+#   - nusselt::localpass links libpng for its image files, which the module does not write: the
+#     module links with --as-needed, so libpng is not among its run-time dependencies.
 #
 # NUSSELT_PYTHON_TEST_HELPER=ON also builds clip_areas (tests/clip_areas.cc, not installed): the
 # C++ API's areas for the pytest comparison (scripts/test.sh turns it on).
@@ -54,7 +56,8 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/predicates.cc
   src/region.cc
   src/scene.cc)
-target_link_libraries(_core PRIVATE nusselt::octree nusselt::scene)
+target_link_libraries(_core PRIVATE nusselt::localpass nusselt::octree nusselt::scene)
+target_link_options(_core PRIVATE LINKER:--as-needed)
 # Our warning set applies to our sources; nanobind's headers are treated as system headers.
 set_target_properties(nanobind-static PROPERTIES SYSTEM ON)
 nusselt_target_options(_core)

@@ -30,6 +30,7 @@ __all__ = [
     "Irradiance",
     "Plane",
     "Region",
+    "Render",
     "Scene",
     "compare_along_arc",
     "implicit_side",
@@ -257,6 +258,27 @@ class Irradiance(NamedTuple):
     """(N,) bool: no empty cell left above the horizon (decided exactly)."""
 
 
+class Render(NamedTuple):
+    """A frame of Scene.render(details=True) (localpass/render.h Frame)."""
+
+    image: np.ndarray
+    """(height, width, 3) float32: B = E + rho * H per pixel (paper eq. 1; mean over samples)."""
+    H: np.ndarray
+    """(height, width, 3) float64: the irradiance, mean over the pixel's samples."""
+    hit: np.ndarray
+    """(height, width) bool: some sample of the pixel met a face."""
+    patches_projected: np.ndarray
+    """(height, width) float64: patches projected, mean over the samples that hit."""
+    sample_pixel: np.ndarray
+    """(S, 2) int64: (col, row) of every sample that hit, in row, column, sample order."""
+    sample_x: np.ndarray
+    """(S, 3) float64: its hit point x."""
+    sample_normal: np.ndarray
+    """(S, 3) float64: the unit normal N used (towards the camera)."""
+    sample_H: np.ndarray
+    """(S, 3) float64: H(x) of that sample."""
+
+
 class Scene:
     """A scene read by nusselt.load: planar faces counter-clockwise seen from the front, with
     materials (diffuse reflectance, emission from the front side, sidedness; scene/scene.h)."""
@@ -307,39 +329,154 @@ class Scene:
         *,
         radiosity: Optional[ArrayLike] = None,
         solution: Optional[GlobalSolution] = None,
+        method: Optional[str] = None,
+        tolerance: Optional[float] = None,
+        bound: str = "conservative",
+        stop: str = "guaranteed",
         cull_backfaces: bool = False,
         threads: int = 1,
     ) -> Irradiance:
-        """Exact irradiance at each point with its normal, by brute force over every face
-        (scene::ExactScene, paper eq. 4): H(x) = sum over faces A of B_s(A) * FF(x, A_vis(x)),
-        the visible part of each face decided by exact predicates, only the form factors
-        rounded (hemisphere/form_factor.h states their accuracy).
+        """Irradiance H(x) = sum over surfaces A of B_s(A) * FF(x, A_vis(x)) (paper eq. 4) at
+        each point with its normal, the visible part of each surface decided by exact
+        predicates, only the form factors rounded (hemisphere/form_factor.h states their
+        accuracy).
 
         points, normals: (3,) or (N, 3), broadcast like numpy; normals need not be unit length.
-        Which radiosities the faces send:
+
+        Which radiosities the surfaces send:
           - direct=True (default): each face its emission from its front (direct lighting);
-          - radiosity=: an (F, 3) array of front radiosities, or (F, 2, 3) front and back;
-          - direct=False: the global pass, gathered exactly over its octree (octree/gather.h):
-            solution= (from Scene.solve), or without it the default solution (Scene.solve()
-            with its defaults, solved on first use with `threads` threads and kept).
-        cull_backfaces drops faces seen from behind (valid for closed solids only; not with the
-        global pass). threads: query threads (>= 1).
+          - radiosity=: an (F, 3) array of front radiosities, or (F, 2, 3) front and back
+            (brute force only);
+          - direct=False: the global pass: solution= (from Scene.solve), or without it the
+            default solution (Scene.solve() with its defaults, solved on first use with
+            `threads` threads and kept).
+
+        How H is computed (method):
+          - "brute_force": scene::ExactScene over every face (with direct=False: over every
+            patch of the solution's lit octree, each sending its solved radiosity). Exact; the
+            reference of the other passes.
+          - "octree": the local pass over the octree (direct lighting: the octree built on the
+            emission with the default octree parameters of Scene.solve; global: the solution's
+            lit octree). tolerance=0: the exact pass (paper fig. 4, localpass::OctreeGather):
+            equal to the brute force over the same patches up to the order of summation.
+            tolerance > 0: the error-bounded pass (paper fig. 6, localpass::BoundedIrradiance):
+            leaves in order of decreasing bound `bound` ("eq7", "eq8" or "conservative";
+            octree/bounds.h), every leaf that may hide the next one projected first, until the
+            stop rule holds: "guaranteed" (the remainder U, a proven bound on what is left, is
+            at most tolerance * the projected part) or "paper" (eq. 10 as printed, which
+            guarantees nothing). With bound="conservative" (or "eq7") and stop="guaranteed",
+            |H - H_exact| <= tolerance * H_exact per channel, H_exact the exact pass over the
+            same octree (a theorem of localpass/bounded_gather.h); eq8 is not a bound.
+          - None (default): "octree" when a tolerance is given or direct=False, else
+            "brute_force".
+        covered and patches_projected are those of the pass run (the bounded pass: the covered
+        region's form factor and the patches projected when it stopped).
+
+        cull_backfaces drops faces seen from behind (valid for closed solids only; brute force
+        with direct lighting or radiosity= only). threads: query threads (>= 1).
 
         x sees a face's front when strictly on the side its normal points to; a face whose plane
         contains x is skipped; coplanar overlapping faces: the earlier one is in front.
 
         Returns Irradiance(H, covered, patches_projected, fully_covered), one row per point.
         Raises InputError: non-finite points, normals or radiosities (naming argument and row),
-        a zero normal, wrong shapes, a bad option.
+        a zero normal, wrong shapes; a bad option (an unknown method, bound or stop name, a
+        tolerance that is negative or not finite, a tolerance > 0 with method="brute_force",
+        radiosity= or cull_backfaces with an octree pass), with the C++ message.
         """
         (p, n), _ = _broadcast("irradiance", [("points", points), ("normals", normals)])
         r = None
         if radiosity is not None:
             r = np.asarray(radiosity, dtype=np.float64)
         h, covered, projected, full = self._scene._irradiance(
-            p, n, direct, r, solution, cull_backfaces, int(threads)
+            p,
+            n,
+            bool(direct),
+            r,
+            solution,
+            bool(cull_backfaces),
+            int(threads),
+            "" if method is None else str(method),
+            None if tolerance is None else float(tolerance),
+            str(bound),
+            str(stop),
         )
         return Irradiance(h, covered, projected, full)
+
+    def render(
+        self,
+        width: int,
+        height: int,
+        *,
+        camera: Optional[Tuple[ArrayLike, ArrayLike, ArrayLike, float]] = None,
+        spp: int = 1,
+        direct: bool = True,
+        solution: Optional[GlobalSolution] = None,
+        method: Optional[str] = None,
+        tolerance: Optional[float] = None,
+        bound: str = "conservative",
+        stop: str = "guaranteed",
+        threads: int = 1,
+        details: bool = False,
+    ) -> Union[np.ndarray, "Render"]:
+        """The local pass as a frame (localpass::Render, localpass/render.h): per pixel sample
+        the first face its camera ray meets (raycast.h: a watertight double-precision ray
+        caster), x the hit point, N the face's unit normal turned towards the camera, and the
+        radiosity leaving x towards the camera, B = E + rho * H(x) (paper eq. 1, per RGB
+        channel, W m^-2), E and rho those of the side seen (the back of a one-sided face is
+        black, E = 0 on a back). A pixel is the mean over its samples; a sample that meets
+        nothing counts as 0.
+
+        width, height: the image size in pixels (> 0). camera: (eye, look_at, up,
+        vertical_fov_degrees), or None for the scene's own camera (Mitsuba XML, built-in
+        scenes). Pixel (col, row), row 0 at the top; one sample per pixel is the pixel centre,
+        spp > 1 stratified samples from a counter hash (camera.h), so the frame does not depend
+        on threads (0: every core).
+
+        H(x) is exactly what irradiance(x, N, ...) returns with the same direct, solution,
+        method, tolerance, bound and stop (its docstring says what they choose); the default is
+        the brute force over the faces for direct lighting, the exact octree pass for
+        direct=False.
+
+        Returns the image B as float32 (height, width, 3); with details=True a Render with the
+        image, H, the hit mask, the patches projected and every sample that hit (pixel, x, N, H).
+        Raises InputError for a bad option (the C++ message: the camera or size PinholeCamera
+        refuses, spp < 1, an unknown method, bound or stop, a bad tolerance), a scene without
+        faces, or a scene without a camera when camera=None.
+        """
+        cam = None
+        if camera is not None:
+            ok = isinstance(camera, (tuple, list)) and len(camera) == 4
+            parts = []
+            if ok:
+                for v in camera[:3]:
+                    a = np.asarray(v, dtype=np.float64).ravel()
+                    ok = ok and a.shape == (3,)
+                    parts.extend(float(c) for c in a)
+                ok = ok and np.ndim(camera[3]) == 0
+            if not ok:
+                raise _input_error(
+                    "bad-option",
+                    "render: camera must be (eye, look_at, up, vertical_fov_degrees): three "
+                    "points and a number",
+                )
+            cam = parts + [float(camera[3])]
+        out = self._scene._render(
+            int(width),
+            int(height),
+            cam,
+            int(spp),
+            bool(direct),
+            solution,
+            int(threads),
+            "" if method is None else str(method),
+            None if tolerance is None else float(tolerance),
+            str(bound),
+            str(stop),
+        )
+        if not details:
+            return out[0]
+        return Render(*out)
 
     def solve(
         self,

@@ -1,6 +1,7 @@
 // python/src/scene.cc — nusselt.Scene: scene::LoadScene, the exact brute-force irradiance of
-// scene::ExactScene (exact_scene.h) over arrays of points and normals, and the global pass
-// (octree/radiosity.h) with the exact gather over its octree (octree/gather.h).
+// scene::ExactScene (exact_scene.h) over arrays of points and normals, the global pass
+// (octree/radiosity.h), the local passes over an octree (localpass/bounded_gather.h: the exact
+// pass OctreeGather, the error-bounded BoundedGather) and the frame (localpass/render.h).
 //
 // A Scene holds the scene::Scene read by LoadScene (every format LoadScene knows: OBJ/MTL today,
 // Mitsuba XML and builtin:NAME as their readers land) and, built on first use and kept, the
@@ -10,8 +11,16 @@
 // SolveRadiosity, Rebuilt on the solution) and returns a GlobalSolution holding the lit octree;
 // irradiance(direct=False) gathers over it exactly (octree::Gather, eq. 4 with the solved
 // radiosities), with the solution given or, without one, the default one (solved once, kept).
-// Queries run with the GIL released, on `threads` threads (ExactScene is immutable and
-// Irradiance thread-safe).
+//
+// Which pass a query runs (ChoosePass): method "brute_force" (ExactScene over the faces, the
+// radiosity= faces, or the lit octree's patches; the reference) or "octree" (the local pass over
+// the octree of the emission, direct lighting, or of the solution: exact with tolerance 0,
+// localpass::OctreeGather; error-bounded with tolerance > 0, localpass::BoundedGather with the
+// bound and stop rule named). Without a method: "octree" when a tolerance is given or the
+// lighting is global, else "brute_force". render() runs localpass::Render with the same gather
+// irradiance() would use, so a pixel's H is irradiance() at its sample's point and normal.
+// Queries run with the GIL released, on `threads` threads (ExactScene, Octree and the gathers
+// are immutable and thread-safe).
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
@@ -28,6 +37,11 @@
 #include <vector>
 
 #include "bind.h"
+#include "nusselt/localpass/bounded_gather.h"
+#include "nusselt/localpass/camera.h"
+#include "nusselt/localpass/raycast.h"
+#include "nusselt/localpass/render.h"
+#include "nusselt/octree/bounds.h"
 #include "nusselt/octree/gather.h"
 #include "nusselt/octree/octree.h"
 #include "nusselt/octree/radiosity.h"
@@ -40,10 +54,12 @@ namespace {
 using namespace nb::literals;
 namespace sc = nusselt::scene;
 namespace oc = nusselt::octree;
+namespace lp = nusselt::localpass;
 
 using F64 = nb::ndarray<nb::numpy, double>;
 using I64 = nb::ndarray<nb::numpy, std::int64_t>;
 using Bools = nb::ndarray<nb::numpy, bool>;
+using F32 = nb::ndarray<nb::numpy, float>;
 // Radiosity per face: (F, 3) front only, or (F, 2, 3) front and back.
 using RadiosityArray = nb::ndarray<const double, nb::device::cpu>;
 
@@ -82,7 +98,9 @@ PySolution Solve(const sc::Scene& scene, const oc::OctreeParams& params,
 struct PyScene {
   sc::Scene scene;
   std::once_flag direct_once;
-  std::unique_ptr<sc::ExactScene> direct;
+  std::shared_ptr<const sc::ExactScene> direct;
+  std::once_flag direct_octree_once;
+  std::shared_ptr<const oc::Octree> direct_octree;  // Octree::Build on the emission, defaults
   std::once_flag global_once;
   std::unique_ptr<PySolution> global;  // the default solution (solve() with its defaults)
 
@@ -95,15 +113,91 @@ struct PyScene {
     return *global;
   }
 
-  const sc::ExactScene& Direct() {
+  const std::shared_ptr<const sc::ExactScene>& Direct() {
     // call_once: one build even when two threads ask (the GIL is released while building).
     std::call_once(direct_once, [this] {
       const std::vector<sc::SideRadiosity> b = sc::DirectRadiosity(scene);
-      direct = std::make_unique<sc::ExactScene>(scene, b);
+      direct = std::make_shared<const sc::ExactScene>(scene, b);
     });
-    return *direct;
+    return direct;
+  }
+
+  // The octree of direct lighting: built on the emission (every patch sends its face's E from
+  // the front), OctreeParams' defaults.
+  const std::shared_ptr<const oc::Octree>& DirectOctree() {
+    std::call_once(direct_octree_once, [this] {
+      direct_octree = std::make_shared<const oc::Octree>(oc::Octree::Build(scene, {}));
+    });
+    return direct_octree;
   }
 };
+
+// What a query gathers: brute force over an ExactScene, or an octree pass (exact when
+// tolerance == 0, error-bounded otherwise). Chosen from the arguments before any work, so a bad
+// option costs nothing.
+struct PassChoice {
+  bool brute_force = false;
+  lp::BoundedOptions bounded;  // tolerance 0: the exact pass
+};
+
+PassChoice ChoosePass(const std::string& function, const std::string& method,
+                      std::optional<double> tolerance, const std::string& bound,
+                      const std::string& stop, bool lighting_from_faces) {
+  PassChoice c;
+  const std::optional<oc::BoundKind> kind = oc::ParseBoundKind(bound);
+  if (!kind) {
+    throw Error(ErrorCode::kBadOption,
+                function + ": bound '" + bound + "' is not eq7, eq8 or conservative");
+  }
+  const std::optional<lp::StopRule> rule = lp::ParseStopRule(stop);
+  if (!rule) {
+    throw Error(ErrorCode::kBadOption,
+                function + ": stop '" + stop + "' is not paper or guaranteed");
+  }
+  c.bounded.bound = *kind;
+  c.bounded.stop = *rule;
+  c.bounded.tolerance = tolerance.value_or(0.0);
+  // The library's own check and message (BoundedGather's constructor validates the options and
+  // only stores the octree, which is not needed for that).
+  if (tolerance) lp::BoundedGather(nullptr, c.bounded);
+  if (method.empty()) {
+    c.brute_force = !tolerance && lighting_from_faces;
+  } else if (method == "brute_force") {
+    c.brute_force = true;
+  } else if (method == "octree") {
+    c.brute_force = false;
+  } else {
+    throw Error(ErrorCode::kBadOption,
+                function + ": method '" + method + "' is not brute_force or octree");
+  }
+  if (c.brute_force && c.bounded.tolerance != 0.0) {
+    throw Error(ErrorCode::kBadOption, function +
+                                           ": a tolerance > 0 needs method='octree' (the brute "
+                                           "force is exact)");
+  }
+  return c;
+}
+
+// The ExactScene of the lit octree's patches, each sending its solved radiosity, coplanar
+// patches ranked by their face (the reference the CLI's `render --brute-force` uses too).
+std::shared_ptr<const sc::ExactScene> PatchScene(const oc::Octree& lit) {
+  std::vector<sc::Face> faces;
+  std::vector<sc::SideRadiosity> b;
+  std::vector<int> rank;
+  for (const oc::Patch& p : lit.patches()) {
+    faces.push_back(sc::Face{p.vertices, -1, {}});
+    b.push_back(p.radiosity);
+    rank.push_back(p.face);
+  }
+  return std::make_shared<const sc::ExactScene>(faces, b, rank);
+}
+
+// The gather of an octree pass.
+std::unique_ptr<lp::Gather> OctreePass(std::shared_ptr<const oc::Octree> octree,
+                                       const PassChoice& c) {
+  if (c.bounded.tolerance == 0.0) return std::make_unique<lp::OctreeGather>(std::move(octree));
+  return std::make_unique<lp::BoundedGather>(std::move(octree), c.bounded);
+}
 
 std::vector<sc::SideRadiosity> ReadRadiosity(const RadiosityArray& r, std::size_t faces) {
   const bool front_only = r.ndim() == 2 && r.shape(1) == 3;
@@ -140,26 +234,73 @@ std::vector<sc::SideRadiosity> ReadRadiosity(const RadiosityArray& r, std::size_
   return out;
 }
 
+// Checks what every query needs of its lighting arguments: solution= only for the global pass,
+// threads >= 1. Returns whether the lighting is global (direct=False without radiosity=).
+bool CheckLighting(const std::string& function, bool direct, bool has_radiosity,
+                   const PySolution* solution, int threads) {
+  if (solution != nullptr && (direct || has_radiosity)) {
+    throw Error(ErrorCode::kBadOption, function +
+                                           ": solution= is the global pass: it needs "
+                                           "direct=False and no radiosity=");
+  }
+  if (threads < 1) {
+    throw Error(ErrorCode::kBadOption,
+                function + ": threads must be at least 1 (got " + std::to_string(threads) + ")");
+  }
+  return !direct && !has_radiosity;
+}
+
+// What a query gathers over, built with the GIL released (the default solution and the direct
+// octree are built on first use and kept): exactly one of `exact` (brute force) and `gather`
+// (an octree pass) is set.
+struct Prepared {
+  std::shared_ptr<const sc::ExactScene> exact;
+  std::unique_ptr<lp::Gather> gather;
+};
+
+Prepared Prepare(PyScene& self, const PassChoice& c, bool global,
+                 const std::vector<sc::SideRadiosity>* radiosity, const PySolution* solution,
+                 int threads) {
+  Prepared p;
+  std::shared_ptr<const oc::Octree> octree;
+  if (global) {
+    octree = (solution != nullptr ? *solution : self.DefaultSolution(threads)).lit;
+  } else if (radiosity != nullptr) {
+    p.exact = std::make_shared<const sc::ExactScene>(self.scene, *radiosity);
+    return p;
+  } else if (c.brute_force) {
+    p.exact = self.Direct();
+    return p;
+  } else {
+    octree = self.DirectOctree();
+  }
+  if (c.brute_force) {
+    p.exact = PatchScene(*octree);
+  } else {
+    p.gather = OctreePass(std::move(octree), c);
+  }
+  return p;
+}
+
 // The irradiance at every row: (H (N, 3), covered (N,), patches_projected (N,), fully_covered
 // (N,)).
 std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, const Rows& normals,
                                             bool direct, std::optional<RadiosityArray> radiosity,
                                             const PySolution* solution, bool cull_backfaces,
-                                            int threads) {
-  if (solution != nullptr && (direct || radiosity)) {
-    throw Error(
-        ErrorCode::kBadOption,
-        "irradiance: solution= is the global pass: it needs direct=False and no radiosity=");
-  }
-  const bool global = !direct && !radiosity;
-  if (global && cull_backfaces) {
+                                            int threads, const std::string& method,
+                                            std::optional<double> tolerance,
+                                            const std::string& bound, const std::string& stop) {
+  const bool global = CheckLighting("irradiance", direct, radiosity.has_value(), solution, threads);
+  const PassChoice choice = ChoosePass("irradiance", method, tolerance, bound, stop, !global);
+  if (radiosity && !choice.brute_force) {
     throw Error(ErrorCode::kBadOption,
-                "irradiance: cull_backfaces applies to direct lighting and radiosity= only "
-                "(the gather over the octree sees both sides)");
+                "irradiance: radiosity= needs method='brute_force' (the octree passes gather the "
+                "emission or a solution)");
   }
-  if (threads < 1) {
+  if (cull_backfaces && (global || !choice.brute_force)) {
     throw Error(ErrorCode::kBadOption,
-                "irradiance: threads must be at least 1 (got " + std::to_string(threads) + ")");
+                "irradiance: cull_backfaces applies to the brute force with direct lighting or "
+                "radiosity= only (the passes over an octree see both sides)");
   }
   const RowView vp(points, "points"), vn(normals, "normals");
   const std::size_t n = BroadcastRows("irradiance", {&vp, &vn});
@@ -184,17 +325,8 @@ std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, c
                     "irradiance: argument normals, row " + std::to_string(i) + ": zero normal");
       }
     }
-    std::unique_ptr<sc::ExactScene> own;
-    const sc::ExactScene* es = nullptr;
-    const oc::Octree* lit = nullptr;
-    if (global) {
-      lit = (solution != nullptr ? *solution : self.DefaultSolution(threads)).lit.get();
-    } else if (radiosity) {
-      own = std::make_unique<sc::ExactScene>(self.scene, b);
-      es = own.get();
-    } else {
-      es = &self.Direct();
-    }
+    const Prepared pass =
+        Prepare(self, choice, global, radiosity ? &b : nullptr, solution, threads);
     sc::IrradianceOptions options;
     options.cull_backfaces = cull_backfaces;
 
@@ -204,19 +336,23 @@ std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, c
     auto work = [&](std::size_t begin, std::size_t end) {
       try {
         for (std::size_t i = begin; i < end; ++i) {
-          auto store = [&](const auto& r) {
-            ph[3 * i] = r.H.x;
-            ph[3 * i + 1] = r.H.y;
-            ph[3 * i + 2] = r.H.z;
+          Vec3 hi;
+          if (pass.gather) {
+            const lp::GatherResult r = pass.gather->Irradiance(vp[i], vn[i]);
+            hi = r.H;
+            pc[i] = r.stats.covered;
+            pp[i] = static_cast<std::int64_t>(r.stats.patches_projected);
+            pf[i] = r.stats.fully_covered;
+          } else {
+            const sc::PointIrradiance r = sc::Irradiance(*pass.exact, vp[i], vn[i], options);
+            hi = r.H;
             pc[i] = r.covered;
             pp[i] = static_cast<std::int64_t>(r.patches_projected);
             pf[i] = r.fully_covered;
-          };
-          if (lit != nullptr) {
-            store(oc::Gather(*lit, vp[i], vn[i]));
-          } else {
-            store(sc::Irradiance(*es, vp[i], vn[i], options));
           }
+          ph[3 * i] = hi.x;
+          ph[3 * i + 1] = hi.y;
+          ph[3 * i + 2] = hi.z;
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
@@ -235,6 +371,102 @@ std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, c
     if (failure) std::rethrow_exception(failure);
   }
   return {h, covered, projected, full};
+}
+
+// A new numpy array of the given shape, zero-initialised.
+template <class T>
+nb::ndarray<nb::numpy, T> NewShaped(std::initializer_list<std::size_t> shape) {
+  std::size_t count = 1;
+  for (std::size_t d : shape) count *= d;
+  T* data = new T[count == 0 ? 1 : count]();
+  nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<T*>(p); });
+  return nb::ndarray<nb::numpy, T>(data, shape.size(), shape.begin(), owner);
+}
+
+// The frame: (image B (h, w, 3) float32, H (h, w, 3) float64, hit (h, w), patches_projected
+// (h, w) float64 (means over the pixel's samples that hit), and the samples that hit, in pixel
+// order then sample order: pixel (S, 2) as (col, row), p (S, 3), n (S, 3), H (S, 3)).
+using RenderArrays = std::tuple<F32, F64, Bools, F64, I64, F64, F64, F64>;
+
+RenderArrays RenderFrame(PyScene& self, int width, int height,
+                         std::optional<std::vector<double>> camera, int spp, bool direct,
+                         const PySolution* solution, int threads, const std::string& method,
+                         std::optional<double> tolerance, const std::string& bound,
+                         const std::string& stop) {
+  if (threads < 0) {
+    throw Error(ErrorCode::kBadOption, "render: threads must be >= 0 (0: every core; got " +
+                                           std::to_string(threads) + ")");
+  }
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const bool global = CheckLighting("render", direct, false, solution, threads);
+  const PassChoice choice = ChoosePass("render", method, tolerance, bound, stop, !global);
+  sc::Camera cam;
+  if (camera) {
+    if (camera->size() != 10) {
+      throw Error(ErrorCode::kBadOption,
+                  "render: camera must be (eye, look_at, up, vertical_fov_degrees), 10 numbers");
+    }
+    const std::vector<double>& c = *camera;
+    cam.eye = Vec3(c[0], c[1], c[2]);
+    cam.look_at = Vec3(c[3], c[4], c[5]);
+    cam.up = Vec3(c[6], c[7], c[8]);
+    cam.vertical_fov_degrees = c[9];
+  } else if (self.scene.camera) {
+    cam = *self.scene.camera;
+  } else {
+    throw Error(ErrorCode::kBadOption,
+                "render: " + self.scene.source +
+                    " has no camera: give camera=(eye, look_at, up, vertical_fov_degrees)");
+  }
+  if (spp < 1) throw Error(ErrorCode::kBadOption, "render: spp must be at least 1");
+  // PinholeCamera checks the view and the size (kBadOption naming what is wrong).
+  const lp::PinholeCamera pinhole(cam, width, height);
+  lp::Frame frame;
+  {
+    nb::gil_scoped_release release;
+    sc::RequireFaces(self.scene, "render");
+    const lp::Raycaster raycaster(self.scene.faces);
+    Prepared pass = Prepare(self, choice, global, nullptr, solution, threads);
+    if (!pass.gather) pass.gather = std::make_unique<lp::BruteForceGather>(pass.exact);
+    lp::RenderOptions options;
+    options.spp = spp;
+    options.threads = threads;
+    frame = lp::Render(self.scene, raycaster, pinhole, *pass.gather, options);
+  }
+  const std::size_t w = static_cast<std::size_t>(width), hgt = static_cast<std::size_t>(height);
+  F32 image = NewShaped<float>({hgt, w, 3});
+  F64 irr = NewShaped<double>({hgt, w, 3});
+  Bools hit = NewShaped<bool>({hgt, w});
+  F64 patches = NewShaped<double>({hgt, w});
+  std::size_t samples = 0;
+  for (const lp::PixelResult& p : frame.pixels) samples += p.samples.size();
+  I64 pixel = NewArray<std::int64_t>(samples, 2);
+  F64 sp = NewArray<double>(samples, 3), sn = NewArray<double>(samples, 3),
+      sh = NewArray<double>(samples, 3);
+  std::size_t s = 0;
+  for (int row = 0; row < height; ++row) {
+    for (int col = 0; col < width; ++col) {
+      const lp::PixelResult& p = frame.at(col, row);
+      const std::size_t k = static_cast<std::size_t>(row) * w + static_cast<std::size_t>(col);
+      for (int c = 0; c < 3; ++c) {
+        image.data()[3 * k + static_cast<std::size_t>(c)] = static_cast<float>(p.B[c]);
+        irr.data()[3 * k + static_cast<std::size_t>(c)] = p.H[c];
+      }
+      hit.data()[k] = p.hit;
+      patches.data()[k] = p.stats.patches_projected;
+      for (const lp::PointSample& q : p.samples) {
+        pixel.data()[2 * s] = col;
+        pixel.data()[2 * s + 1] = row;
+        for (int c = 0; c < 3; ++c) {
+          sp.data()[3 * s + static_cast<std::size_t>(c)] = q.p[c];
+          sn.data()[3 * s + static_cast<std::size_t>(c)] = q.n[c];
+          sh.data()[3 * s + static_cast<std::size_t>(c)] = q.H[c];
+        }
+        ++s;
+      }
+    }
+  }
+  return {image, irr, hit, patches, pixel, sp, sn, sh};
 }
 
 std::unique_ptr<PyScene> Load(
@@ -387,11 +619,15 @@ void RegisterScene(nb::module_& m) {
           },
           "max_patch_size"_a, "energy_threshold"_a, "max_level"_a, "threads"_a, "tolerance"_a,
           "max_iterations"_a, "The global pass; see nusselt.Scene.solve.")
-      .def("_irradiance", &Irradiance, "points"_a, "normals"_a, "direct"_a = true,
-           "radiosity"_a = nb::none(), "solution"_a = nb::none(), "cull_backfaces"_a = false,
-           "threads"_a = 1,
-           "Exact irradiance rows (H, covered, patches_projected, fully_covered); see "
-           "nusselt.Scene.irradiance.");
+      .def("_irradiance", &Irradiance, "points"_a, "normals"_a, "direct"_a, "radiosity"_a.none(),
+           "solution"_a.none(), "cull_backfaces"_a, "threads"_a, "method"_a, "tolerance"_a.none(),
+           "bound"_a, "stop"_a,
+           "Irradiance rows (H, covered, patches_projected, fully_covered); see "
+           "nusselt.Scene.irradiance.")
+      .def("_render", &RenderFrame, "width"_a, "height"_a, "camera"_a.none(), "spp"_a, "direct"_a,
+           "solution"_a.none(), "threads"_a, "method"_a, "tolerance"_a.none(), "bound"_a, "stop"_a,
+           "localpass::Render: (image, H, hit, patches_projected, sample pixel, p, n, H); see "
+           "nusselt.Scene.render.");
   m.def("_load", &Load, "source"_a, "planarity_tolerance"_a, "allow_non_planar"_a,
         "allow_missing_materials"_a, "two_sided"_a, "emitters"_a,
         "scene::LoadScene with its options; see nusselt.load.");

@@ -507,6 +507,14 @@ class Scene:
             int(max_iterations),
         )
 
+    def load_solution(self, path: str) -> GlobalSolution:
+        """A GlobalSolution read from SOLUTION.json (GlobalSolution.save, `nusselt radiosity`;
+        octree/solution.h): the octree built on the file's parameters, checked against this
+        scene, rebuilt on its radiosities. Its converged is False (the file does not say).
+        Raises FileError ("bad-file: PATH: reason") for a missing or malformed file or one made
+        for another scene."""
+        return self._scene.load_solution(str(path))
+
     def __repr__(self) -> str:
         return f"Scene({self.source!r}, {self.face_count} faces, {self.emitter_count} emitters)"
 

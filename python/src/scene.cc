@@ -45,6 +45,7 @@
 #include "nusselt/octree/gather.h"
 #include "nusselt/octree/octree.h"
 #include "nusselt/octree/radiosity.h"
+#include "nusselt/octree/solution.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/load.h"
 
@@ -75,6 +76,8 @@ struct PySolution {
   double max_row_sum_error = 0.0;
   std::size_t form_factor_entries = 0;
   double seconds_form_factors = 0.0, seconds_solve = 0.0;
+  // What save() writes (octree/solution.h): the radiosities of the octree built on emission.
+  std::shared_ptr<const oc::Solution> file;
 };
 
 PySolution Solve(const sc::Scene& scene, const oc::OctreeParams& params,
@@ -92,6 +95,25 @@ PySolution Solve(const sc::Scene& scene, const oc::OctreeParams& params,
   out.form_factor_entries = s.form_factor_entries;
   out.seconds_form_factors = s.seconds_form_factors;
   out.seconds_solve = s.seconds_solve;
+  out.file = std::make_shared<const oc::Solution>(oc::MakeSolution(scene, built, s));
+  return out;
+}
+
+// A solution read back from SOLUTION.json (octree/solution.h: Build on its parameters,
+// CheckSolution against this scene, Rebuilt on its radiosities). The file holds no solve
+// figures beyond iterations, residual and max_row_sum_error; converged is read as false.
+PySolution LoadSolution(const sc::Scene& scene, const std::string& path) {
+  const oc::Solution s = oc::ReadSolution(path);
+  const oc::Octree built = oc::Octree::Build(scene, s.params);
+  oc::CheckSolution(s, scene, built, path);
+  PySolution out;
+  out.lit = std::make_shared<const oc::Octree>(built.Rebuilt(s.radiosity));
+  out.params = s.params;
+  out.patches_built = built.patches().size();
+  out.iterations = s.iterations;
+  out.residual = s.residual;
+  out.max_row_sum_error = s.max_row_sum_error;
+  out.file = std::make_shared<const oc::Solution>(s);
   return out;
 }
 
@@ -549,7 +571,18 @@ void RegisterScene(nb::module_& m) {
             }
             return out;
           },
-          "(P, 6): front RGB and back RGB radiosity of every patch of the lit octree.");
+          "(P, 6): front RGB and back RGB radiosity of every patch of the lit octree.")
+      .def(
+          "save",
+          [](const PySolution& s, const std::string& path) {
+            nb::gil_scoped_release release;
+            oc::WriteSolution(path, *s.file);
+          },
+          "path"_a,
+          "Writes the solution as SOLUTION.json (octree/solution.h: the scene's fingerprint, the "
+          "octree parameters, every patch's radiosity with 17 significant digits, so that it "
+          "reads back bit for bit), the file `nusselt render --solution` reads. Raises "
+          "FileError (\"bad-file: PATH: cannot write\") when it cannot write.");
   nb::class_<PyScene>(m, "Scene",
                       "A scene read by nusselt.load (scene/scene.h): planar faces, "
                       "counter-clockwise seen from the front, with materials (diffuse "
@@ -624,6 +657,18 @@ void RegisterScene(nb::module_& m) {
            "bound"_a, "stop"_a,
            "Irradiance rows (H, covered, patches_projected, fully_covered); see "
            "nusselt.Scene.irradiance.")
+      .def(
+          "load_solution",
+          [](PyScene& self, const std::string& path) {
+            nb::gil_scoped_release release;
+            return LoadSolution(self.scene, path);
+          },
+          "path"_a,
+          "A GlobalSolution read from a SOLUTION.json (GlobalSolution.save, `nusselt "
+          "radiosity`): the octree built on its parameters and rebuilt on its radiosities. "
+          "Raises FileError (\"bad-file: PATH: reason\") for a missing or malformed file and "
+          "for a solution made for another scene (fingerprint, face or patch count). Its "
+          "converged is False (the file does not say).")
       .def("_render", &RenderFrame, "width"_a, "height"_a, "camera"_a.none(), "spp"_a, "direct"_a,
            "solution"_a.none(), "threads"_a, "method"_a, "tolerance"_a.none(), "bound"_a, "stop"_a,
            "localpass::Render: (image, H, hit, patches_projected, sample pixel, p, n, H); see "

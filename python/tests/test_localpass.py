@@ -311,3 +311,30 @@ def test_pass_and_render_errors(room, solution, tmp_path):
         args.update(kwargs)
         with pytest.raises(nusselt.InputError, match=message):
             room.render(args.pop("width"), args.pop("height"), **args)
+
+
+def test_solution_file_round_trip(room, solution, tmp_path):
+    path = tmp_path / "room.solution.json"
+    solution.save(str(path))
+    back = room.load_solution(path)
+    assert back.patches == solution.patches and back.iterations == solution.iterations
+    # 17 significant digits read back bit for bit (octree/solution.h): the same radiosities.
+    assert np.array_equal(back.patch_radiosity(), solution.patch_radiosity())
+    p, n = inside_points(np.random.default_rng(5), 10)
+    want = room.irradiance(p, n, direct=False, solution=solution, tolerance=0.2).H
+    got = room.irradiance(p, n, direct=False, solution=back, tolerance=0.2).H
+    assert np.array_equal(got, want)
+    with pytest.raises(nusselt.FileError, match="bad-file: .*missing.json"):
+        room.load_solution(tmp_path / "missing.json")
+    (tmp_path / "broken.json").write_text("{")
+    with pytest.raises(nusselt.FileError, match="broken.json"):
+        room.load_solution(tmp_path / "broken.json")
+    # Made for another scene: the room without its block.
+    other_obj = tmp_path / "other.obj"
+    other_obj.write_text("\n".join(write_room(tmp_path).read_text().splitlines()[: 1 + 6 * 6]) + "\n")
+    other = nusselt.load(other_obj)
+    assert other.face_count == 6
+    with pytest.raises(nusselt.FileError, match="room.solution.json"):
+        other.load_solution(path)
+    with pytest.raises(nusselt.FileError, match="cannot write"):
+        solution.save(str(tmp_path / "no-such-folder" / "s.json"))

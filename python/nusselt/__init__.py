@@ -1,5 +1,6 @@
-"""nusselt: exact spherical predicates over numpy arrays, the robust spherical clipper, scenes
-and exact irradiance, from the C++ library of the same name (bound with nanobind).
+"""nusselt: exact spherical predicates over numpy arrays, the robust spherical clipper, scenes,
+exact and error-bounded irradiance and the renderer, from the C++ library of the same name
+(bound with nanobind).
 
 Every decision is an exact sign: a floating-point filter with a rigorous error bound, then exact
 arithmetic when the filter cannot decide (robust/include/nusselt/robust/predicates.h). Only
@@ -243,17 +244,20 @@ def compare_along_arc(x: ArrayLike, a: ArrayLike, b: ArrayLike, d1: Circle, d2: 
 
 
 class Irradiance(NamedTuple):
-    """Exact irradiance at N points (scene/exact_scene.h PointIrradiance, one row per point)."""
+    """Irradiance at N points (scene/exact_scene.h PointIrradiance, or the octree passes'
+    results, localpass/render.h GatherStats; one row per point)."""
 
     H: np.ndarray
     """(N, 3) float64: H(x) = sum over faces of B * FF (paper eq. 4), RGB, units of the
-    radiosities (direct lighting: those of the emissions, W m^-2)."""
+    radiosities (direct lighting: those of the emissions, W m^-2); exact, or within the
+    tolerance of the error-bounded pass."""
     covered: np.ndarray
     """(N,) float64: the sum of the form factors of everything visible (1 when the hemisphere
-    is entirely covered, e.g. inside a closed room)."""
+    is entirely covered, e.g. inside a closed room); the error-bounded pass: of what it
+    projected before it stopped."""
     patches_projected: np.ndarray
     """(N,) int64: convex pieces taken from the front-to-back order before the hemisphere was
-    covered or the scene ended."""
+    covered, the scene ended, or the stop rule held."""
     fully_covered: np.ndarray
     """(N,) bool: no empty cell left above the horizon (decided exactly)."""
 

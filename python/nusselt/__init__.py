@@ -366,9 +366,11 @@ class Scene:
             tolerance > 0: the error-bounded pass (paper fig. 6, localpass::BoundedIrradiance):
             leaves in order of decreasing bound `bound` ("eq7", "eq8" or "conservative";
             octree/bounds.h), every leaf that may hide the next one projected first, until the
-            stop rule holds: "guaranteed" (the remainder U, a proven bound on what is left, is
-            at most tolerance * the projected part) or "paper" (eq. 10 as printed, which
-            guarantees nothing). With bound="conservative" (or "eq7") and stop="guaranteed",
+            stop rule holds: "guaranteed" (H_exact lies in [H_proj, H_proj + U], H_proj what
+            was projected and U a proven bound on what is left; the pass stops when the point
+            of that interval with the least relative error, which it reports, is within the
+            tolerance of every value of it) or "paper" (eq. 10 as printed, which guarantees
+            nothing). With bound="conservative" (or "eq7") and stop="guaranteed",
             |H - H_exact| <= tolerance * H_exact per channel, H_exact the exact pass over the
             same octree (a theorem of localpass/bounded_gather.h); eq8 is not a bound.
           - None (default): "octree" when a tolerance is given or direct=False, else

@@ -27,7 +27,12 @@ BLOCK_LO = np.array([0.35, 0.3, 0.0])
 BLOCK_HI = np.array([0.65, 0.55, 0.45])
 # Reflectance per material (the MTL written below); the ceiling emits LIGHT.
 # Dyadic values, so that the MTL's decimal text is read as exactly these doubles.
-RHO = {"floor": (0.625, 0.5, 0.375), "wall": (0.5, 0.5, 0.5), "block": (0.75, 0.25, 0.125), "top": (0, 0, 0)}
+RHO = {
+    "floor": (0.625, 0.5, 0.375),
+    "wall": (0.5, 0.5, 0.5),
+    "block": (0.75, 0.25, 0.125),
+    "top": (0, 0, 0),
+}
 LIGHT = (1.0, 0.75, 0.5)
 
 
@@ -181,7 +186,8 @@ def first_hit(eye, d):
     """The first face the ray eye + t d meets, for a ray from inside the room, outside the block:
     (x, unit normal towards the ray, material, the distance of x from the face's edges)."""
     # Leaving the unit box: the smallest positive exit parameter.
-    t_exit = np.where(d > 0, (1 - eye) / np.where(d == 0, 1, d), np.where(d < 0, -eye / np.where(d == 0, 1, d), np.inf))
+    safe = np.where(d == 0, 1, d)
+    t_exit = np.where(d > 0, (1 - eye) / safe, np.where(d < 0, -eye / safe, np.inf))
     axis = int(np.argmin(t_exit))
     t = t_exit[axis]
     normal = np.zeros(3)
@@ -215,7 +221,8 @@ def test_render_pixels_are_eq1_of_irradiance(room, solution):
     for options in (
         dict(method="brute_force"),
         dict(direct=False, solution=solution, tolerance=0),
-        dict(direct=False, solution=solution, tolerance=0.2, bound="conservative", stop="guaranteed"),
+        dict(direct=False, solution=solution, tolerance=0.2, bound="conservative",
+             stop="guaranteed"),
     ):
         f = room.render(width, height, camera=CAMERA, details=True, threads=2, **options)
         assert isinstance(f, nusselt.Render)
@@ -273,11 +280,14 @@ def test_pass_and_render_errors(room, solution, tmp_path):
         (dict(tolerance=-0.1), r"bad-option: the tolerance must be finite and >= 0, not -0\.1"),
         (dict(tolerance=float("nan")), "bad-option: the tolerance must be finite and >= 0, not"),
         (dict(tolerance=float("inf")), "bad-option: the tolerance must be finite and >= 0, not"),
-        (dict(tolerance=0.1, bound="eq9"), "bad-option: irradiance: bound 'eq9' is not eq7, eq8 or conservative"),
-        (dict(tolerance=0.1, stop="never"), "bad-option: irradiance: stop 'never' is not paper or guaranteed"),
+        (dict(tolerance=0.1, bound="eq9"),
+         "bad-option: irradiance: bound 'eq9' is not eq7, eq8 or conservative"),
+        (dict(tolerance=0.1, stop="never"),
+         "bad-option: irradiance: stop 'never' is not paper or guaranteed"),
         (dict(method="fast"), "bad-option: irradiance: method 'fast' is not brute_force or octree"),
         (dict(method="brute_force", tolerance=0.2), "a tolerance > 0 needs method='octree'"),
-        (dict(tolerance=0, radiosity=np.zeros((room.face_count, 3))), "radiosity= needs method='brute_force'"),
+        (dict(tolerance=0, radiosity=np.zeros((room.face_count, 3))),
+         "radiosity= needs method='brute_force'"),
         (dict(tolerance=0, cull_backfaces=True), "cull_backfaces applies to the brute force"),
         (dict(direct=True, solution=solution, tolerance=0.1), "solution= is the global pass"),
     ]
@@ -298,8 +308,10 @@ def test_pass_and_render_errors(room, solution, tmp_path):
         (dict(spp=0), "bad-option: render: spp must be at least 1"),
         (dict(threads=-1), "bad-option: render: threads must be >= 0"),
         (dict(tolerance=-1), "bad-option: the tolerance must be finite and >= 0"),
-        (dict(tolerance=0.1, stop="sometimes"), "render: stop 'sometimes' is not paper or guaranteed"),
-        (dict(tolerance=0.1, bound="loose"), "render: bound 'loose' is not eq7, eq8 or conservative"),
+        (dict(tolerance=0.1, stop="sometimes"),
+         "render: stop 'sometimes' is not paper or guaranteed"),
+        (dict(tolerance=0.1, bound="loose"),
+         "render: bound 'loose' is not eq7, eq8 or conservative"),
         (dict(camera=([0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [0, 0, 1], 60.0)), "bad-option"),
         (dict(camera=([0.5, 0.5, 0.5], [0.2, 0.5, 0.5], [0, 0, 1], 180.0)), "bad-option"),
         (dict(camera=([0.5, 0.5], [0.2, 0.5, 0.5], [0, 0, 1], 60.0)), "render: camera must be"),
@@ -331,7 +343,8 @@ def test_solution_file_round_trip(room, solution, tmp_path):
         room.load_solution(tmp_path / "broken.json")
     # Made for another scene: the room without its block.
     other_obj = tmp_path / "other.obj"
-    other_obj.write_text("\n".join(write_room(tmp_path).read_text().splitlines()[: 1 + 6 * 6]) + "\n")
+    room_lines = write_room(tmp_path).read_text().splitlines()
+    other_obj.write_text("\n".join(room_lines[: 1 + 6 * 6]) + "\n")  # header + 6 faces
     other = nusselt.load(other_obj)
     assert other.face_count == 6
     with pytest.raises(nusselt.FileError, match="room.solution.json"):

@@ -41,6 +41,10 @@ add_executable(nusselt
 target_link_libraries(nusselt PRIVATE nusselt_localpass nusselt_robust_internal CLI11::CLI11
                                       nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(nusselt PRIVATE NUSSELT_VERSION="${PROJECT_VERSION}")
+# The command files all include CLI11 and nlohmann::json (header-only, most of their compile
+# time): compiled in batches of four per translation unit, the headers are parsed three times
+# instead of eleven (CI's cold build on 2 cores).
+set_target_properties(nusselt PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
 nusselt_target_options(nusselt)
 install(TARGETS nusselt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -32,6 +32,7 @@ add_executable(nusselt
   app/files.cc
   app/info_command.cc
   app/irradiance_command.cc
+  app/lit_octree.cc
   app/radiosity_command.cc
   app/orient_demo.cc
   app/png_image.cc
@@ -67,7 +68,7 @@ if(NUSSELT_BUILD_TESTS)
   file(WRITE ${_irr_dir}/tri.obj "v 0 0 1\nv 0 1 1\nv 1 0 1\nf 1 2 3\n")
   file(WRITE ${_irr_dir}/points.json "[{\"p\": [0.25, 0.25, 0], \"n\": [0, 0, 1]}]\n")
   add_test(NAME localpass.irradiance_runs
-           COMMAND nusselt irradiance ${_irr_dir}/tri.obj --points ${_irr_dir}/points.json)
+           COMMAND nusselt irradiance ${_irr_dir}/tri.obj --points ${_irr_dir}/points.json --direct)
   set_tests_properties(localpass.irradiance_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"covered\"")
   add_test(NAME localpass.irradiance_unknown_option
            COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:nusselt>

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -16,6 +18,10 @@
 #include <vector>
 
 #include "files.h"
+#include "lit_octree.h"
+#include "nusselt/localpass/bounded_gather.h"
+#include "nusselt/localpass/render.h"
+#include "nusselt/octree/bounds.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/load.h"
@@ -94,8 +100,11 @@ std::vector<Query> ReadPoints(const std::string& path) {
     const nlohmann::json& q = j[i];
     const std::string where = "point " + std::to_string(i) + ": ";
     if (!q.is_object()) Bad(path, where + "expected an object {\"p\":[x,y,z],\"n\":[nx,ny,nz]}");
+    // "pixel" and "H": the PREFIX.points.json of `nusselt render --write-points`, read as points.
     for (const auto& [key, value] : q.items()) {
-      if (key != "p" && key != "n") Bad(path, where + "unknown key \"" + key + "\"");
+      if (key != "p" && key != "n" && key != "pixel" && key != "H") {
+        Bad(path, where + "unknown key \"" + key + "\"");
+      }
     }
     const auto vec = [&](const char* key) {
       if (!q.contains(key)) Bad(path, where + "missing \"" + key + "\"");
@@ -118,46 +127,146 @@ std::vector<Query> ReadPoints(const std::string& path) {
   return out;
 }
 
+using json = nlohmann::ordered_json;
+
+[[noreturn]] void BadOption(const std::string& why) { throw Error(ErrorCode::kBadOption, why); }
+
+json Vec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+// The gather chosen (irradiance_command.h), as one call per point.
+enum class Mode { kBruteForce, kExact, kBounded };
+
 }  // namespace
 
 int RunIrradiance(const IrradianceCommandOptions& options) {
+  // Options first (cheap), then the files, then the expensive passes.
+  if (options.brute_force) {
+    if (options.tolerance) BadOption("--tolerance applies to the octree pass, not --brute-force");
+    if (!options.bound.empty()) BadOption("--bound applies to the octree pass, not --brute-force");
+    if (!options.stop.empty()) BadOption("--stop applies to the octree pass, not --brute-force");
+  } else {
+    if (options.fragments) BadOption("--fragments needs --brute-force");
+    if (options.cull_backfaces) BadOption("--cull-backfaces needs --brute-force");
+  }
+  const double tolerance = options.tolerance.value_or(0.0);
+  if (!std::isfinite(tolerance) || tolerance < 0.0) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", tolerance);
+    BadOption(std::string("--tolerance must be finite and >= 0, not ") + text);
+  }
+  const std::string bound_name = options.bound.empty() ? "conservative" : options.bound;
+  const std::string stop_name = options.stop.empty() ? "guaranteed" : options.stop;
+  const std::optional<octree::BoundKind> bound = octree::ParseBoundKind(bound_name);
+  if (!bound) BadOption("--bound: '" + bound_name + "' is not eq7, eq8 or conservative");
+  const std::optional<localpass::StopRule> stop = localpass::ParseStopRule(stop_name);
+  if (!stop) BadOption("--stop: '" + stop_name + "' is not paper or guaranteed");
+  if (options.direct && !options.solution.empty()) {
+    BadOption("--direct and --solution exclude each other");
+  }
+  if (options.threads < 0) BadOption("--threads must be >= 0");
+  const Mode mode = options.brute_force ? Mode::kBruteForce
+                    : tolerance == 0.0  ? Mode::kExact
+                                        : Mode::kBounded;
+
   // A points file that cannot be read is reported before the scene is loaded (which can take long).
   CheckReadableFile(options.points, "a points file (JSON)");
+  if (!options.solution.empty()) CheckReadableFile(options.solution, "a solution file (JSON)");
+  const auto prep_start = std::chrono::steady_clock::now();
   const scene::Scene scene = LoadSceneFromArguments(options.scene_args);
   const std::vector<Query> points = ReadPoints(options.points);
 
-  // --direct: B = E on the front, 0 on the back. The global pass does not exist yet, so this is
-  // the only mode.
-  const scene::ExactScene exact(scene, scene::DirectRadiosity(scene));
+  // The radiosity (lit_octree.h); brute force with --direct needs no octree.
+  std::optional<LitOctree> lit;
+  if (mode != Mode::kBruteForce || !options.direct) {
+    LightOptions light;
+    light.octree = options.octree;
+    light.solution = options.solution;
+    light.direct = options.direct;
+    light.threads = options.threads;
+    const bool tty = isatty(fileno(stderr)) != 0;
+    light.progress = [tty](std::size_t done, std::size_t total) {
+      if (!tty) return;
+      std::fprintf(stderr, "\rnusselt irradiance: global pass %zu/%zu", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    lit = LightOctree(scene, light);
+  }
+  std::shared_ptr<const scene::ExactScene> exact;
+  std::unique_ptr<localpass::OctreeGather> octree_gather;
+  localpass::BoundedOptions bo;
+  bo.tolerance = tolerance;
+  bo.bound = *bound;
+  bo.stop = *stop;
+  switch (mode) {
+    case Mode::kBruteForce:
+      exact = BruteForceScene(scene, lit ? lit->octree.get() : nullptr);
+      break;
+    case Mode::kExact:
+      octree_gather = std::make_unique<localpass::OctreeGather>(lit->octree);
+      break;
+    case Mode::kBounded:
+      break;
+  }
   scene::IrradianceOptions io;
   io.cull_backfaces = options.cull_backfaces;
   io.want_fragments = options.fragments;
+  const double seconds_preparation =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - prep_start).count();
 
   const bool progress = points.size() >= 20 && isatty(fileno(stderr));
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
-  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  json results = json::array();
   for (std::size_t i = 0; i < points.size(); ++i) {
-    scene::PointIrradiance r;
+    const Vec3& p = points[i].p;
+    const Vec3& n = points[i].n;
+    json o;
     try {
-      r = scene::Irradiance(exact, points[i].p, points[i].n, io);
+      if (mode == Mode::kBruteForce) {
+        const scene::PointIrradiance r = scene::Irradiance(*exact, p, n, io);
+        o["H"] = Vec(r.H);
+        o["covered"] = r.covered;
+        o["patches_projected"] = r.patches_projected;
+        o["fully_covered"] = r.fully_covered;
+        o["voxels_projected"] = 0;
+        o["voxels_covered"] = 0;
+        if (options.fragments) {
+          json f = json::array();
+          for (const scene::FaceFragment& g : r.fragments) {
+            f.push_back({{"face", g.face},
+                         {"front", g.front},
+                         {"solid_angle", g.solid_angle},
+                         {"form_factor", g.form_factor}});
+          }
+          o["fragments"] = std::move(f);
+        }
+      } else if (mode == Mode::kExact) {
+        const localpass::GatherResult r = octree_gather->Irradiance(p, n);
+        o["H"] = Vec(r.H);
+        o["covered"] = r.stats.covered;
+        // GatherStats holds counts as doubles (means over a pixel's samples); one point: integers.
+        o["patches_projected"] = static_cast<std::size_t>(r.stats.patches_projected);
+        o["fully_covered"] = r.stats.fully_covered;
+        o["voxels_projected"] = static_cast<std::size_t>(r.stats.voxels_projected);
+        o["voxels_covered"] = static_cast<std::size_t>(r.stats.voxels_covered);
+      } else {
+        const localpass::BoundedResult r = localpass::BoundedIrradiance(*lit->octree, p, n, bo);
+        o["H"] = Vec(r.H);
+        o["covered"] = r.covered;
+        o["patches_projected"] = r.patches_projected;
+        o["fully_covered"] = r.fully_covered;
+        o["voxels_projected"] = r.voxels_projected;
+        o["voxels_covered"] = r.voxels_covered;
+        o["H_proj"] = Vec(r.H_proj);
+        o["remaining"] = Vec(r.remaining);
+        o["exhausted"] = r.exhausted;
+        o["bound_total"] = r.bound_total;
+        o["bound_projected"] = r.bound_projected;
+        o["contributed"] = r.contributed;
+        o["bound_violations"] = r.bound_violations;
+      }
     } catch (const Error& e) {
       throw Error(e.code(), options.points + ": point " + std::to_string(i) + ": " + e.what());
-    }
-    nlohmann::ordered_json o;
-    o["H"] = {r.H.x, r.H.y, r.H.z};
-    o["covered"] = r.covered;
-    o["patches_projected"] = r.patches_projected;
-    o["fully_covered"] = r.fully_covered;
-    if (options.fragments) {
-      nlohmann::ordered_json f = nlohmann::ordered_json::array();
-      for (const scene::FaceFragment& g : r.fragments) {
-        f.push_back({{"face", g.face},
-                     {"front", g.front},
-                     {"solid_angle", g.solid_angle},
-                     {"form_factor", g.form_factor}});
-      }
-      o["fragments"] = std::move(f);
     }
     results.push_back(std::move(o));
     const auto now = std::chrono::steady_clock::now();
@@ -168,7 +277,30 @@ int RunIrradiance(const IrradianceCommandOptions& options) {
       if (i + 1 == points.size()) std::fprintf(stderr, "\n");
     }
   }
-  nlohmann::ordered_json out;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  json out;
+  out["scene"] = scene.source;
+  out["polygons"] = scene.faces.size();
+  out["gather"] = mode == Mode::kBruteForce ? "brute-force"
+                  : mode == Mode::kExact    ? "exact"
+                                            : "bounded";
+  out["tolerance"] = mode == Mode::kBruteForce ? json(nullptr) : json(tolerance);
+  out["bound"] = mode == Mode::kBounded ? json(bound_name) : json(nullptr);
+  out["stop"] = mode == Mode::kBounded ? json(stop_name) : json(nullptr);
+  out["direct"] = options.direct;
+  out["patches"] = lit ? json(lit->octree->patches().size()) : json(nullptr);
+  out["voxels"] = lit ? json(lit->octree->voxels().size()) : json(nullptr);
+  if (lit) {
+    out["octree"] = {{"max_patch_size", lit->params.max_patch_size},
+                     {"energy_threshold", lit->params.energy_threshold},
+                     {"max_level", lit->params.max_level}};
+  }
+  out["global_pass"] = lit ? lit->global : json(nullptr);
+  out["seconds_preparation"] = seconds_preparation;
+  out["seconds"] = seconds;
+  out["seconds_per_point"] = points.empty() ? 0.0 : seconds / static_cast<double>(points.size());
   out["points"] = std::move(results);
   std::cout << out.dump() << "\n";
   std::cout.flush();

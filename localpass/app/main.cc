@@ -1,9 +1,8 @@
 // localpass/app/main.cc — the `nusselt` command line.
 //
 //   nusselt demo [--out DIR] [--json]   naive vs exact orientation on a near-degenerate grid
-//   nusselt irradiance (SCENE | --builtin NAME) --points POINTS.json [--direct] [--fragments]
-//                      [--cull-backfaces] [scene options]
-//                                       exact irradiance at points (irradiance_command.h)
+//   nusselt irradiance (SCENE | --builtin NAME) --points POINTS.json [--tolerance T] [...]
+//                                       irradiance at points (irradiance_command.h)
 //   nusselt info (SCENE | --builtin NAME) [--json] [octree and scene options]
 //                                       octree statistics (info_command.h)
 //   nusselt radiosity (SCENE | --builtin NAME) --out SOLUTION.json [--threads N] [...]
@@ -25,6 +24,7 @@
 #include "export_command.h"
 #include "info_command.h"
 #include "irradiance_command.h"
+#include "lit_octree.h"
 #include "orient_demo.h"
 #include "radiosity_command.h"
 #include "render_command.h"
@@ -56,26 +56,45 @@ int main(int argc, char** argv) {
   nusselt::app::IrradianceCommandOptions irr;
   CLI::App* irr_command = app.add_subcommand(
       "irradiance",
-      "Exact irradiance H (paper eq. 4) at points, by brute force over all faces of a scene; "
-      "prints one JSON object {\"points\":[{\"H\":[r,g,b],\"covered\":c,"
-      "\"patches_projected\":k,...},...]}");
+      "Irradiance H (paper eq. 4) at points: the exact or error-bounded local pass over the "
+      "octree, or by brute force over all faces (--brute-force, the reference); prints one JSON "
+      "object {\"points\":[{\"H\":[r,g,b],\"covered\":c,\"patches_projected\":k,...},...],"
+      "\"seconds_per_point\":s,...} (irradiance_command.h)");
   nusselt::app::AddSceneArguments(irr_command, &irr.scene_args);
   irr_command
       ->add_option("--points", irr.points,
                    "JSON array of points [{\"p\":[x,y,z],\"n\":[nx,ny,nz]}, ...] "
-                   "(n need not be unit length)")
+                   "(n need not be unit length; render's PREFIX.points.json is read too)")
       ->required()
       ->type_name("POINTS.json");
+  irr_command->add_option("--tolerance", irr.tolerance,
+                          "0 (default): exact pass over the octree (paper fig. 4); > 0: "
+                          "error-bounded pass (fig. 6). Not with --brute-force");
+  irr_command->add_option("--bound", irr.bound, "Voxel bound: eq7, eq8 or conservative (default)")
+      ->check(CLI::IsMember({"eq7", "eq8", "conservative"}));
+  irr_command->add_option("--stop", irr.stop, "Stop rule: paper (eq. 10) or guaranteed (default)")
+      ->check(CLI::IsMember({"paper", "guaranteed"}));
+  irr_command
+      ->add_option("--solution", irr.solution,
+                   "Global pass solution (nusselt radiosity), checked against the scene and the "
+                   "octree parameters")
+      ->type_name("SOLUTION.json");
   irr_command->add_flag("--direct", irr.direct,
                         "Radiosity B of every face is its emission (MTL Ke) on its front side and "
-                        "0 on its back (emitters only, no global pass). "
-                        "The global pass does not exist yet: without --direct the command does "
-                        "the same");
+                        "0 on its back (no global pass); without --direct and --solution the "
+                        "global pass runs first");
+  irr_command->add_flag("--brute-force", irr.brute_force,
+                        "Gather by brute force over all faces (the reference; slow)");
+  irr_command->add_option("--threads", irr.threads, "Global pass threads (0: all hardware threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  nusselt::app::AddOctreeArguments(irr_command, &irr.octree);
   irr_command->add_flag("--fragments", irr.fragments,
-                        "List each point's visible faces (face, front, solid_angle, form_factor)");
+                        "List each point's visible faces (face, front, solid_angle, form_factor); "
+                        "with --brute-force");
   irr_command->add_flag("--cull-backfaces", irr.cull_backfaces,
                         "Drop faces seen from behind instead of letting them occlude (valid for "
-                        "closed solids only)");
+                        "closed solids only); with --brute-force");
 
   nusselt::app::ExportCommandOptions exp;
   CLI::App* export_command = nusselt::app::AddExportCommand(&app, &exp);
@@ -154,9 +173,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   ren_command->add_flag("--write-points", ren.write_points,
                         "Also write PREFIX.points.json (x, N, H of every sample)");
-  ren_command->add_option("--max-patch-size", ren.max_patch_size, "Octree: largest patch diagonal");
-  ren_command->add_option("--energy-threshold", ren.energy_threshold, "Octree: eq. 6 threshold");
-  ren_command->add_option("--max-level", ren.max_level, "Octree: deepest level");
+  nusselt::app::AddOctreeArguments(ren_command, &ren.octree);
 
   nusselt::app::MergeCommandOptions merge;
   CLI::App* merge_command = app.add_subcommand(

@@ -22,6 +22,7 @@
 #include <system_error>
 #include <utility>
 
+#include "lit_octree.h"
 #include "nusselt/localpass/bounded_gather.h"
 #include "nusselt/localpass/camera.h"
 #include "nusselt/localpass/image.h"
@@ -29,8 +30,6 @@
 #include "nusselt/localpass/render.h"
 #include "nusselt/octree/bounds.h"
 #include "nusselt/octree/octree.h"
-#include "nusselt/octree/radiosity.h"
-#include "nusselt/octree/solution.h"
 #include "nusselt/robust/error.h"
 #include "nusselt/scene/exact_scene.h"
 #include "nusselt/scene/load.h"
@@ -330,51 +329,19 @@ int RunRender(const RenderCommandOptions& o) {
     }
   }
 
-  // The radiosity to gather: the octree lit by the emission (--direct) or by the global pass.
-  octree::OctreeParams params;
-  if (o.max_patch_size >= 0.0) params.max_patch_size = o.max_patch_size;
-  if (o.energy_threshold >= 0.0) params.energy_threshold = o.energy_threshold;
-  if (o.max_level >= 0) params.max_level = o.max_level;
-  json global;
-  std::shared_ptr<const octree::Octree> lit;
-  const auto global_start = std::chrono::steady_clock::now();
-  if (!o.solution.empty()) {
-    const octree::Solution s = octree::ReadSolution(o.solution);
-    const auto differs = [&](bool given, double mine, double theirs, const char* name) {
-      if (given && mine != theirs) {
-        BadFile(o.solution, std::string("made with ") + name + " " + std::to_string(theirs) +
-                                ", not the " + std::to_string(mine) + " given");
-      }
-    };
-    differs(o.max_patch_size >= 0.0, params.max_patch_size, s.params.max_patch_size,
-            "--max-patch-size");
-    differs(o.energy_threshold >= 0.0, params.energy_threshold, s.params.energy_threshold,
-            "--energy-threshold");
-    differs(o.max_level >= 0, params.max_level, s.params.max_level, "--max-level");
-    params = s.params;
-    const octree::Octree built = octree::Octree::Build(*scene, params);
-    octree::CheckSolution(s, *scene, built, o.solution);
-    lit = std::make_shared<const octree::Octree>(built.Rebuilt(s.radiosity));
-    global["solution"] = o.solution;
-    global["iterations"] = s.iterations;
-    global["residual"] = s.residual;
-  } else if (o.direct) {
-    lit = std::make_shared<const octree::Octree>(octree::Octree::Build(*scene, params));
-    global["direct"] = true;
-  } else {
-    const octree::Octree built = octree::Octree::Build(*scene, params);
-    octree::RadiosityOptions ro;
-    ro.threads = o.threads;
-    ProgressBar bar("nusselt render: global pass");
-    ro.progress = [&bar](std::size_t done, std::size_t total) { bar(done, total); };
-    const octree::RadiositySolution sol = octree::SolveRadiosity(built, ro);
-    lit = std::make_shared<const octree::Octree>(built.Rebuilt(sol.radiosity));
-    global["iterations"] = sol.iterations;
-    global["residual"] = sol.residual;
-    global["converged"] = sol.converged;
-  }
-  global["seconds"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - global_start).count();
+  // The radiosity to gather: the octree lit by the emission (--direct), by the solution read or
+  // by the global pass (lit_octree.h).
+  LightOptions light;
+  light.octree = o.octree;
+  light.solution = o.solution;
+  light.direct = o.direct;
+  light.threads = o.threads;
+  ProgressBar global_bar("nusselt render: global pass");
+  light.progress = [&global_bar](std::size_t done, std::size_t total) { global_bar(done, total); };
+  const LitOctree lit_octree = LightOctree(*scene, light);
+  const std::shared_ptr<const octree::Octree>& lit = lit_octree.octree;
+  const octree::OctreeParams& params = lit_octree.params;
+  const json& global = lit_octree.global;
 
   std::unique_ptr<localpass::Gather> gather;
   localpass::BoundedOptions bo;
@@ -382,21 +349,8 @@ int RunRender(const RenderCommandOptions& o) {
   bo.bound = *bound;
   bo.stop = *stop;
   if (o.brute_force) {
-    std::shared_ptr<const scene::ExactScene> exact;
-    if (o.direct) {
-      exact = std::make_shared<const scene::ExactScene>(*scene, scene::DirectRadiosity(*scene));
-    } else {
-      std::vector<scene::Face> faces;
-      std::vector<scene::SideRadiosity> b;
-      std::vector<int> rank;
-      for (const octree::Patch& p : lit->patches()) {
-        faces.push_back(scene::Face{p.vertices, -1, {}});
-        b.push_back(p.radiosity);
-        rank.push_back(p.face);
-      }
-      exact = std::make_shared<const scene::ExactScene>(faces, b, rank);
-    }
-    gather = std::make_unique<localpass::BruteForceGather>(exact);
+    gather = std::make_unique<localpass::BruteForceGather>(
+        BruteForceScene(*scene, o.direct ? nullptr : lit.get()));
   } else if (o.tolerance == 0.0) {
     gather = std::make_unique<localpass::OctreeGather>(lit);
   } else {

@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "lit_octree.h"
 #include "scene_args.h"
 
 namespace nusselt::app {
@@ -61,10 +62,8 @@ struct RenderCommandOptions {
   std::string tile;  // "K/N"
   double exposure = 0.0;
   bool write_points = false;
-  // Octree parameters (octree.h); a value < 0 (or max_level < 0) means "not given": the
-  // solution's, or the octree's defaults.
-  double max_patch_size = -1.0, energy_threshold = -1.0;
-  int max_level = -1;
+  // Octree parameters (lit_octree.h): those not given are the solution's, or the defaults.
+  OctreeArguments octree;
 };
 
 struct MergeCommandOptions {

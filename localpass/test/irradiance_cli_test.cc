@@ -1,7 +1,10 @@
 // localpass/test/irradiance_cli_test.cc — `nusselt irradiance` end to end: OBJ/MTL and points
 // written here, the built command run, its JSON parsed. Closed-form form factors (parallel and
-// perpendicular rectangles, straddling the horizon, tiny and far) to 1e-12 relative; a closed
-// Cornell box covered to 1e-12; order independence; errors naming the file.
+// perpendicular rectangles, straddling the horizon, tiny and far) to 1e-12 relative, by brute
+// force and by the exact pass over the octree; a closed Cornell box covered to 1e-12; the octree
+// passes against brute force (exact: 1e-12; error-bounded: the guaranteed rule's theorem) with
+// --direct and with one solution file; solutions of another scene or other parameters refused;
+// order independence; errors naming the file.
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -107,6 +110,10 @@ std::vector<Vec3> Wall(double x0, double x1, double z0, double z1, double c) {
   return {{x0, c, z0}, {x1, c, z0}, {x1, c, z1}, {x0, c, z1}};
 }
 
+// The two exact gathers every closed-form test runs: brute force over the faces, and the exact
+// pass over the octree (the default).
+const char* const kExactGathers[] = {"--direct --brute-force", "--direct"};
+
 TEST(IrradianceCli, ParallelRectangleClosedForm) {
   TempDir d;
   const Vec3 ke(1.0, 0.5, 17.0);
@@ -122,18 +129,28 @@ TEST(IrradianceCli, ParallelRectangleClosedForm) {
                                             {{Vec3(0.0), Vec3(0, 0, 1)},
                                              {Vec3(0.5 * a, 0.5 * b, 0), Vec3(0, 0, 1)},
                                              {Vec3(a, b, 0), Vec3(0, 0, 123.0)}});
-        const nlohmann::json j = Irradiance(d, obj, pts);
-        ASSERT_EQ(j["points"].size(), 3u);
         const double f = ParallelRectangleFormFactor(a, b, c);
         const double fc = 4 * ParallelRectangleFormFactor(0.5 * a, 0.5 * b, c);
-        for (int k = 0; k < 3; ++k) {
-          ExpectRel(j["points"][0]["H"][k].get<double>(), ke[k] * f, "corner");
-          ExpectRel(j["points"][1]["H"][k].get<double>(), ke[k] * fc, "centre");
-          ExpectRel(j["points"][2]["H"][k].get<double>(), ke[k] * f, "far corner");
+        for (const std::string gather : kExactGathers) {
+          const nlohmann::json j = Irradiance(d, obj, pts, gather);
+          ASSERT_EQ(j["points"].size(), 3u);
+          for (int k = 0; k < 3; ++k) {
+            ExpectRel(j["points"][0]["H"][k].get<double>(), ke[k] * f, "corner " + gather);
+            ExpectRel(j["points"][1]["H"][k].get<double>(), ke[k] * fc, "centre " + gather);
+            ExpectRel(j["points"][2]["H"][k].get<double>(), ke[k] * f, "far corner " + gather);
+          }
+          ExpectRel(j["points"][0]["covered"].get<double>(), f, "covered " + gather);
+          EXPECT_FALSE(j["points"][0].contains("fragments"));
+          if (gather == kExactGathers[0]) {
+            EXPECT_EQ(j["gather"], "brute-force");
+            EXPECT_EQ(j["points"][0]["patches_projected"].get<int>(), 1);
+            EXPECT_EQ(j["points"][0]["voxels_projected"].get<int>(), 0);
+          } else {  // the rectangle may be split into several patches
+            EXPECT_EQ(j["gather"], "exact");
+            EXPECT_GE(j["points"][0]["patches_projected"].get<int>(), 1);
+            EXPECT_GE(j["points"][0]["voxels_projected"].get<int>(), 1);
+          }
         }
-        ExpectRel(j["points"][0]["covered"].get<double>(), f, "covered");
-        EXPECT_EQ(j["points"][0]["patches_projected"].get<int>(), 1);
-        EXPECT_FALSE(j["points"][0].contains("fragments"));
       }
     }
   }
@@ -150,13 +167,17 @@ TEST(IrradianceCli, PerpendicularRectangleClosedFormAndHorizon) {
               WriteScene(d, "perp" + std::to_string(n++), {Wall(0, b, -below, a, c)}, {Vec3(2.0)});
           const std::string pts = WritePoints(
               d, "p.json", {{Vec3(0.0), Vec3(0, 0, 1)}, {Vec3(0.5 * b, 0, 0), Vec3(0, 0, 0.5)}});
-          const nlohmann::json j = Irradiance(d, obj, pts, "--direct --fragments");
+          const nlohmann::json j = Irradiance(d, obj, pts, "--direct --brute-force --fragments");
           ASSERT_EQ(j["points"].size(), 2u);
           // Only the part above the tangent plane counts: the closed form of [0, a].
           const double f = PerpendicularRectangleFormFactor(a, b, c);
           const double fm = 2 * PerpendicularRectangleFormFactor(a, 0.5 * b, c);
           ExpectRel(j["points"][0]["H"][0].get<double>(), 2 * f, "corner");
           ExpectRel(j["points"][1]["H"][1].get<double>(), 2 * fm, "middle");
+          const nlohmann::json o = Irradiance(d, obj, pts, "--direct");  // the octree's exact pass
+          ASSERT_EQ(o["points"].size(), 2u);
+          ExpectRel(o["points"][0]["H"][0].get<double>(), 2 * f, "corner, octree");
+          ExpectRel(o["points"][1]["H"][1].get<double>(), 2 * fm, "middle, octree");
           const nlohmann::json& fr = j["points"][0]["fragments"];
           ASSERT_EQ(fr.size(), 1u);
           EXPECT_EQ(fr[0]["face"].get<int>(), 0);
@@ -174,11 +195,13 @@ TEST(IrradianceCli, TinyFarRectangle) {
       WriteScene(d, "tiny", {Ceiling(0, 1e-6, 0, 1e-6, 1e3), Wall(0, 1e-6, 0, 1e-6, 1e3)},
                  {Vec3(1.0), Vec3(5.0)});
   const std::string pts = WritePoints(d, "p.json", {{Vec3(0.0), Vec3(0, 0, 1)}});
-  const nlohmann::json j = Irradiance(d, obj, pts);
   const double want = ParallelRectangleFormFactor(1e-6, 1e-6, 1e3) +
                       5 * PerpendicularRectangleFormFactor(1e-6, 1e-6, 1e3);
   EXPECT_GT(want, 0.0);
-  ExpectRel(j["points"][0]["H"][0].get<double>(), want, "tiny far");
+  for (const std::string gather : kExactGathers) {
+    const nlohmann::json j = Irradiance(d, obj, pts, gather);
+    ExpectRel(j["points"][0]["H"][0].get<double>(), want, "tiny far " + gather);
+  }
 }
 
 // The Cornell box with a front wall added (the original is open at +z), in a temp folder with a
@@ -259,18 +282,139 @@ TEST(IrradianceCli, ClosedCornellBoxIsCovered) {
   std::iota(order.begin(), order.end(), 0);
   const std::string obj = WriteCornell(d, "closed", c, order);
   const auto pts = CornellPoints();
-  const nlohmann::json j =
-      Irradiance(d, obj, WritePoints(d, "p.json", pts), "--direct --allow-non-planar");
-  ASSERT_EQ(j["points"].size(), pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    EXPECT_NEAR(j["points"][i]["covered"].get<double>(), 1.0, 1e-12) << "point " << i;
+  for (const std::string gather : kExactGathers) {
+    const nlohmann::json j =
+        Irradiance(d, obj, WritePoints(d, "p.json", pts), gather + " --allow-non-planar");
+    ASSERT_EQ(j["points"].size(), pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_NEAR(j["points"][i]["covered"].get<double>(), 1.0, 1e-12)
+          << "point " << i << " " << gather;
+    }
+    // The floor points see the light (Ke 17 12 4): H in the ratio of Ke.
+    const double h0 = j["points"][0]["H"][0].get<double>();
+    EXPECT_GT(h0, 0.0);
+    EXPECT_NEAR(j["points"][0]["H"][1].get<double>(), h0 * 12 / 17, 1e-15 * h0) << gather;
+    // Above the light: it is seen from behind and emits nothing upwards.
+    EXPECT_EQ(j["points"][7]["H"][0].get<double>(), 0.0) << gather;
   }
-  // The floor points see the light (Ke 17 12 4): H in the ratio of Ke.
-  const double h0 = j["points"][0]["H"][0].get<double>();
-  EXPECT_GT(h0, 0.0);
-  EXPECT_NEAR(j["points"][0]["H"][1].get<double>(), h0 * 12 / 17, 1e-15 * h0);
-  // Above the light: it is seen from behind and emits nothing upwards.
-  EXPECT_EQ(j["points"][7]["H"][0].get<double>(), 0.0);
+}
+
+// The H of point i, channel k, of a command's output.
+double H(const nlohmann::json& j, std::size_t i, int k) {
+  return j["points"][i]["H"][k].get<double>();
+}
+
+// The octree passes against brute force (the reference: every face through one coverage BSP) in
+// the closed Cornell box: with --direct (brute force over the scene's faces), and with one
+// global solution file (brute force over the lit octree's patches). The exact pass agrees to
+// 1e-12 relative; the guaranteed error-bounded pass with the conservative bound satisfies its
+// theorem (bounded_gather.h): H_proj <= H_exact <= H_proj + remaining and
+// |H - H_exact| <= (T / 2) H_exact.
+TEST(IrradianceCli, OctreePassesAgainstBruteForce) {
+  const Cornell c = ReadCornell();
+  if (c.faces.empty())
+    GTEST_SKIP() << kScenes << "/cornell-box/CornellBox-Original.obj" << kNoScenes;
+  TempDir d;
+  std::vector<std::size_t> order(c.faces.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::string obj = WriteCornell(d, "closed", c, order);
+  const auto pts = CornellPoints();
+  const std::string points = WritePoints(d, "p.json", pts);
+  const std::string solution = d.Path("solution.json");
+  const Result rad =
+      RunCli(d, "radiosity " + Quote(obj) + " --allow-non-planar --out " + Quote(solution));
+  ASSERT_EQ(rad.code, 0) << rad.err;
+  const double tolerance = 0.2;
+  for (const std::string& light :
+       std::vector<std::string>{"--direct", "--solution " + Quote(solution)}) {
+    const std::string flags = light + " --allow-non-planar";
+    const nlohmann::json brute = Irradiance(d, obj, points, flags + " --brute-force");
+    const nlohmann::json exact = Irradiance(d, obj, points, flags);
+    const nlohmann::json bounded =
+        Irradiance(d, obj, points, flags + " --tolerance 0.2 --bound conservative");
+    ASSERT_EQ(brute["points"].size(), pts.size());
+    ASSERT_EQ(exact["points"].size(), pts.size());
+    ASSERT_EQ(bounded["points"].size(), pts.size());
+    EXPECT_EQ(exact["gather"], "exact");
+    EXPECT_EQ(bounded["gather"], "bounded");
+    EXPECT_EQ(bounded["stop"], "guaranteed");
+    bool lit_by_reflection = false;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const std::string what = light + " point " + std::to_string(i);
+      for (int k = 0; k < 3; ++k) {
+        const double want = H(brute, i, k);
+        ExpectRel(H(exact, i, k), want, "exact " + what);
+        const nlohmann::json& b = bounded["points"][i];
+        const double lo = b["H_proj"][k].get<double>();
+        const double hi = lo + b["remaining"][k].get<double>();
+        EXPECT_LE(lo, want * (1 + 1e-12)) << what;
+        EXPECT_GE(hi, want * (1 - 1e-12)) << what;
+        EXPECT_LE(std::fabs(H(bounded, i, k) - want), (0.5 * tolerance + 1e-12) * want) << what;
+      }
+      EXPECT_EQ(bounded["points"][i]["bound_violations"].get<int>(), 0) << what;
+      // Above the light nothing emits towards the point: only reflected light reaches it.
+      if (i == 7 && H(brute, i, 0) > 0.0) lit_by_reflection = true;
+    }
+    // The solution is not the emission: the check above compared the global pass too.
+    EXPECT_EQ(lit_by_reflection, light != "--direct") << light;
+  }
+  // The paper's rule runs and reports the same keys.
+  const nlohmann::json paper = Irradiance(
+      d, obj, points, "--direct --allow-non-planar --tolerance 0.2 --bound eq8 --stop paper");
+  ASSERT_EQ(paper["points"].size(), pts.size());
+  EXPECT_EQ(paper["bound"], "eq8");
+  EXPECT_EQ(paper["stop"], "paper");
+  for (const char* key : {"H_proj", "remaining", "voxels_projected", "bound_total"}) {
+    EXPECT_TRUE(paper["points"][0].contains(key)) << key;
+  }
+}
+
+// A solution is refused for another scene and for octree parameters other than its own, as
+// `nusselt render` refuses it; one of the same scene is used.
+TEST(IrradianceCli, SolutionOfAnotherSceneIsRefused) {
+  TempDir d;
+  const std::string a =
+      WriteScene(d, "a", {Ceiling(0, 1, 0, 1, 1), Wall(0, 1, 0, 1, 1)}, {Vec3(1.0), Vec3(0.0)});
+  const std::string b =
+      WriteScene(d, "b", {Ceiling(0, 2, 0, 1, 1), Wall(0, 1, 0, 1, 1)}, {Vec3(1.0), Vec3(0.0)});
+  const std::string pts = WritePoints(d, "p.json", {{Vec3(0.5, 0.5, 0), Vec3(0, 0, 1)}});
+  const std::string solution = d.Path("a.solution.json");
+  ASSERT_EQ(RunCli(d, "radiosity " + Quote(a) + " --out " + Quote(solution)).code, 0);
+  const std::string tail = " --points " + Quote(pts) + " --solution " + Quote(solution);
+  for (const std::string gather : {"", " --brute-force", " --tolerance 0.1"}) {
+    const Result same = RunCli(d, "irradiance " + Quote(a) + tail + gather);
+    EXPECT_EQ(same.code, 0) << gather << ": " << same.err;
+    const Result other = RunCli(d, "irradiance " + Quote(b) + tail + gather);
+    EXPECT_EQ(other.code, 1) << gather;
+    EXPECT_TRUE(other.out.empty()) << gather;
+    EXPECT_NE(other.err.find("bad-file: " + solution + ": made for another scene"),
+              std::string::npos)
+        << gather << ": " << other.err;
+    const Result params =
+        RunCli(d, "irradiance " + Quote(a) + tail + gather + " --max-patch-size 0.25");
+    EXPECT_EQ(params.code, 1) << gather;
+    EXPECT_NE(params.err.find(solution + ": made with --max-patch-size"), std::string::npos)
+        << gather << ": " << params.err;
+  }
+}
+
+// The timings the notes quote, and the points of `nusselt render --write-points` read as points.
+TEST(IrradianceCli, TimingsAndRenderPoints) {
+  TempDir d;
+  const std::string obj = WriteScene(d, "panel", {Ceiling(0, 1, 0, 2, 1.5)}, {Vec3(1.0)});
+  const std::string pts = d.Write(
+      "points.json",
+      R"([{"pixel":[3,4],"p":[0,0,0],"n":[0,0,1],"H":[9,9,9]},{"p":[0.5,0.5,0],"n":[0,0,1]}])");
+  for (const std::string gather : {"--direct --brute-force", "--direct", "--tolerance 0.5"}) {
+    const nlohmann::json j = Irradiance(d, obj, pts, gather);
+    ASSERT_EQ(j["points"].size(), 2u) << gather;
+    // The given "H" is ignored: the closed form is computed.
+    ExpectRel(H(j, 0, 0), ParallelRectangleFormFactor(1, 2, 1.5), "render point " + gather);
+    const double s = j["seconds"].get<double>(), per = j["seconds_per_point"].get<double>();
+    EXPECT_GE(s, 0.0);
+    EXPECT_NEAR(per * 2, s, 1e-12 * s) << gather;
+    EXPECT_GE(j["seconds_preparation"].get<double>(), 0.0);
+  }
 }
 
 TEST(IrradianceCli, CornellBoxMmHasNoEmitters) {
@@ -278,9 +422,12 @@ TEST(IrradianceCli, CornellBoxMmHasNoEmitters) {
   if (!std::filesystem::exists(obj)) GTEST_SKIP() << obj << kNoScenes;
   TempDir d;
   const std::string pts = WritePoints(d, "p.json", {{Vec3(278, 1, 279), Vec3(0, 1, 0)}});
-  const nlohmann::json j = Irradiance(d, obj, pts, "--direct --allow-non-planar");
-  EXPECT_EQ(j["points"][0]["H"], nlohmann::json::array({0.0, 0.0, 0.0}));
-  EXPECT_GT(j["points"][0]["covered"].get<double>(), 0.5);  // open at the front (z = 0)
+  // Millimetres: patches of at most 100 (the default 1 would cut each wall into 10^5 patches).
+  for (const std::string gather : {"--direct --brute-force", "--direct --max-patch-size 100"}) {
+    const nlohmann::json j = Irradiance(d, obj, pts, gather + " --allow-non-planar");
+    EXPECT_EQ(j["points"][0]["H"], nlohmann::json::array({0.0, 0.0, 0.0})) << gather;
+    EXPECT_GT(j["points"][0]["covered"].get<double>(), 0.5) << gather;  // open at the front
+  }
 }
 
 TEST(IrradianceCli, ShufflingFacesChangesNothing) {
@@ -292,7 +439,7 @@ TEST(IrradianceCli, ShufflingFacesChangesNothing) {
   std::iota(order.begin(), order.end(), 0);
   const auto pts = CornellPoints();
   const std::string points = WritePoints(d, "p.json", pts);
-  const std::string flags = "--direct --allow-non-planar --fragments";
+  const std::string flags = "--direct --brute-force --allow-non-planar --fragments";
   const nlohmann::json a = Irradiance(d, WriteCornell(d, "a", c, order), points, flags);
   // The two duplicated box faces (coplanar copies): which copy is credited with their common
   // visible part depends on the order; compare their sum.

@@ -81,6 +81,19 @@ if(NUSSELT_BUILD_TESTS)
                    -DSTATUS=1 "-DSTDERR=no-such-scene.obj: cannot open"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
 
+  # Issue 10's must-show at a tiny size: the exact pass over the octree equals brute force at
+  # random pixels of a --direct render of the living room (scripts/check_exact_vs_brute.py; the
+  # full-size runs and the Cornell box are in the report).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME localpass.exact_vs_brute_living_room
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_exact_vs_brute.py
+                     builtin:living-room --nusselt $<TARGET_FILE:nusselt> --width 10 --height 8
+                     --samples 20 --threads 2)
+    set_tests_properties(localpass.exact_vs_brute_living_room PROPERTIES
+      PASS_REGULAR_EXPRESSION "\nOK\n" TIMEOUT 120)
+  endif()
+
   # `nusselt info` and `nusselt radiosity`: a run on a tiny scene, then bad input, one row per
   # case: NAME, ARGS ('|'-separated), exit status (2: a bad option; 1: the scene cannot be
   # solved), text stderr must contain.

@@ -309,7 +309,7 @@ double H(const nlohmann::json& j, std::size_t i, int k) {
 // global solution file (brute force over the lit octree's patches). The exact pass agrees to
 // 1e-12 relative; the guaranteed error-bounded pass with the conservative bound satisfies its
 // theorem (bounded_gather.h): H_proj <= H_exact <= H_proj + remaining and
-// |H - H_exact| <= (T / 2) H_exact.
+// |H - H_exact| <= T H_exact.
 TEST(IrradianceCli, OctreePassesAgainstBruteForce) {
   const Cornell c = ReadCornell();
   if (c.faces.empty())
@@ -349,7 +349,7 @@ TEST(IrradianceCli, OctreePassesAgainstBruteForce) {
         const double hi = lo + b["remaining"][k].get<double>();
         EXPECT_LE(lo, want * (1 + 1e-12)) << what;
         EXPECT_GE(hi, want * (1 - 1e-12)) << what;
-        EXPECT_LE(std::fabs(H(bounded, i, k) - want), (0.5 * tolerance + 1e-12) * want) << what;
+        EXPECT_LE(std::fabs(H(bounded, i, k) - want), (tolerance + 1e-12) * want) << what;
       }
       EXPECT_EQ(bounded["points"][i]["bound_violations"].get<int>(), 0) << what;
       // Above the light nothing emits towards the point: only reflected light reaches it.

@@ -32,6 +32,7 @@ add_executable(nusselt
   app/files.cc
   app/info_command.cc
   app/irradiance_command.cc
+  app/lit_octree.cc
   app/radiosity_command.cc
   app/orient_demo.cc
   app/png_image.cc
@@ -71,7 +72,7 @@ if(NUSSELT_BUILD_TESTS)
   file(WRITE ${_irr_dir}/tri.obj "v 0 0 1\nv 0 1 1\nv 1 0 1\nf 1 2 3\n")
   file(WRITE ${_irr_dir}/points.json "[{\"p\": [0.25, 0.25, 0], \"n\": [0, 0, 1]}]\n")
   add_test(NAME localpass.irradiance_runs
-           COMMAND nusselt irradiance ${_irr_dir}/tri.obj --points ${_irr_dir}/points.json)
+           COMMAND nusselt irradiance ${_irr_dir}/tri.obj --points ${_irr_dir}/points.json --direct)
   set_tests_properties(localpass.irradiance_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"covered\"")
   add_test(NAME localpass.irradiance_unknown_option
            COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:nusselt>
@@ -83,6 +84,19 @@ if(NUSSELT_BUILD_TESTS)
                    "-DARGS=irradiance|no-such-scene.obj|--points|${_irr_dir}/points.json"
                    -DSTATUS=1 "-DSTDERR=no-such-scene.obj: cannot open"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_failure.cmake)
+
+  # Issue 10's must-show at a tiny size: the exact pass over the octree equals brute force at
+  # random pixels of a --direct render of the living room (scripts/check_exact_vs_brute.py; the
+  # full-size runs and the Cornell box are in the report).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME localpass.exact_vs_brute_living_room
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_exact_vs_brute.py
+                     builtin:living-room --nusselt $<TARGET_FILE:nusselt> --width 10 --height 8
+                     --samples 20 --threads 2)
+    set_tests_properties(localpass.exact_vs_brute_living_room PROPERTIES
+      PASS_REGULAR_EXPRESSION "\nOK\n" TIMEOUT 120)
+  endif()
 
   # `nusselt info` and `nusselt radiosity`: a run on a tiny scene, then bad input, one row per
   # case: NAME, ARGS ('|'-separated), exit status (2: a bad option; 1: the scene cannot be

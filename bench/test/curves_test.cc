@@ -77,7 +77,7 @@ TEST(MonteCarloGather, ConstantRadiosityIsExactInAClosedBox) {
   const MonteCarloGather mc(o, 256);
   for (const Vec3& x : {Vec3(1.0, 0.0, 0.5), Vec3(0.0, 0.75, 0.25), Vec3(0.7, 0.9, 0.33)}) {
     const Vec3 n = x.y == 0.0 ? Vec3(0, 1, 0) : x.x == 0.0 ? Vec3(1, 0, 0) : Vec3(0, 0, 1);
-    const localpass::GatherResult g = mc.Irradiance(x, n);
+    const localpass::GatherResult g = mc.Irradiance(x, n, -1);
     EXPECT_EQ(g.H, Vec3(1.0)) << x.x << " " << x.y << " " << x.z;
     EXPECT_EQ(g.stats.covered, 1.0);
   }
@@ -97,11 +97,11 @@ TEST(MonteCarloGather, AgreesWithTheExactGatherWithinItsStatisticalError) {
     const double p = exact / e;
     ASSERT_GT(p, 0.05);
     const double sigma = e * std::sqrt(p * (1.0 - p) / n_rays);
-    EXPECT_NEAR(mc.Irradiance(x, n).H.x, exact, 5.0 * sigma) << x.x << " " << x.y << " " << x.z;
+    EXPECT_NEAR(mc.Irradiance(x, n, -1).H.x, exact, 5.0 * sigma) << x.x << " " << x.y << " " << x.z;
   }
   // Deterministic: the same point gives the same estimate.
-  EXPECT_EQ(mc.Irradiance(Vec3(1.0, 0.0, 0.5), Vec3(0, 1, 0)).H,
-            mc.Irradiance(Vec3(1.0, 0.0, 0.5), Vec3(0, 1, 0)).H);
+  EXPECT_EQ(mc.Irradiance(Vec3(1.0, 0.0, 0.5), Vec3(0, 1, 0), -1).H,
+            mc.Irradiance(Vec3(1.0, 0.0, 0.5), Vec3(0, 1, 0), -1).H);
 }
 
 TEST(MonteCarloGather, RefusesARayCountThatIsNotASquare) {

@@ -241,7 +241,7 @@ int RunIrradiance(const IrradianceCommandOptions& options) {
           o["fragments"] = std::move(f);
         }
       } else if (mode == Mode::kExact) {
-        const localpass::GatherResult r = octree_gather->Irradiance(p, n);
+        const localpass::GatherResult r = octree_gather->Irradiance(p, n, -1);
         o["H"] = Vec(r.H);
         o["covered"] = r.stats.covered;
         // GatherStats holds counts as doubles (means over a pixel's samples); one point: integers.

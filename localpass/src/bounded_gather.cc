@@ -93,8 +93,9 @@ Vec3 RelativeCentre(const Vec3& p, const Vec3& u) {
 
 class Pass {
  public:
-  Pass(const octree::Octree& tree, const Vec3& x, const Vec3& n, const BoundedOptions& o)
-      : tree_(tree), voxels_(tree.voxels()), x_(x), o_(o), gatherer_(tree, x, n) {
+  Pass(const octree::Octree& tree, const Vec3& x, const Vec3& n, const BoundedOptions& o,
+       int exclude_face)
+      : tree_(tree), voxels_(tree.voxels()), x_(x), o_(o), gatherer_(tree, x, n, exclude_face) {
     leaves_ = octree::LeavesByDecreasingBound(tree, x, n, o.bound);
     pos_.assign(voxels_.size(), -1);
     state_.assign(leaves_.size(), kRemaining);
@@ -354,12 +355,12 @@ std::optional<StopRule> ParseStopRule(std::string_view name) {
 }
 
 BoundedResult BoundedIrradiance(const octree::Octree& tree, const Vec3& x, const Vec3& n,
-                                const BoundedOptions& options) {
+                                const BoundedOptions& options, int exclude_face) {
   if (!std::isfinite(options.tolerance) || options.tolerance < 0.0) {
     throw Error(ErrorCode::kBadOption,
                 "the tolerance must be finite and >= 0, not " + std::to_string(options.tolerance));
   }
-  Pass pass(tree, x, n, options);
+  Pass pass(tree, x, n, options, exclude_face);
   return pass.Run();
 }
 
@@ -372,13 +373,15 @@ BoundedGather::BoundedGather(std::shared_ptr<const octree::Octree> tree,
   }
 }
 
-GatherResult BoundedGather::Irradiance(const Vec3& x, const Vec3& n) const {
-  const BoundedResult r = BoundedIrradiance(*octree_, x, n, options_);
+GatherResult BoundedGather::Irradiance(const Vec3& x, const Vec3& n, int face) const {
+  const BoundedResult r = BoundedIrradiance(*octree_, x, n, options_, face);
   return GatherResult{r.H, Stats(r)};
 }
 
-GatherResult OctreeGather::Irradiance(const Vec3& x, const Vec3& n) const {
-  const octree::GatherResult r = octree::Gather(*octree_, x, n);
+GatherResult OctreeGather::Irradiance(const Vec3& x, const Vec3& n, int face) const {
+  octree::GatherOptions go;
+  go.exclude_face = face;
+  const octree::GatherResult r = octree::Gather(*octree_, x, n, go);
   GatherResult g;
   g.H = r.H;
   g.stats.patches_projected = static_cast<double>(r.patches_projected);

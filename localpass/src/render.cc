@@ -63,7 +63,7 @@ PixelResult RenderPixel(const scene::Scene& scene, const Raycaster& raycaster,
     const Vec3 rho = hit->front || scene.TwoSided(face) ? scene.Reflectance(face) : Vec3(0.0);
     GatherResult g;
     try {
-      g = gather.Irradiance(hit->x, n);
+      g = gather.Irradiance(hit->x, n, hit->face);
     } catch (const Error& err) {
       throw Error(err.code(), "pixel (" + std::to_string(col) + ", " + std::to_string(row) +
                                   "): " + Reason(err));
@@ -85,7 +85,7 @@ PixelResult RenderPixel(const scene::Scene& scene, const Raycaster& raycaster,
 
 }  // namespace
 
-GatherResult BruteForceGather::Irradiance(const Vec3& x, const Vec3& n) const {
+GatherResult BruteForceGather::Irradiance(const Vec3& x, const Vec3& n, int /*face*/) const {
   const scene::PointIrradiance r = scene::Irradiance(*exact_, x, n);
   GatherResult g;
   g.H = r.H;

@@ -360,7 +360,7 @@ std::tuple<F64, F64, I64, Bools> Irradiance(PyScene& self, const Rows& points, c
         for (std::size_t i = begin; i < end; ++i) {
           Vec3 hi;
           if (pass.gather) {
-            const lp::GatherResult r = pass.gather->Irradiance(vp[i], vn[i]);
+            const lp::GatherResult r = pass.gather->Irradiance(vp[i], vn[i], -1);
             hi = r.H;
             pc[i] = r.stats.covered;
             pp[i] = static_cast<std::int64_t>(r.stats.patches_projected);

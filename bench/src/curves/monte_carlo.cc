@@ -82,7 +82,8 @@ Vec3 MonteCarloGather::Direction(const Vec3& n, int m, int i, int j, double ju, 
   return dx * t + dy * bt + dz * n;
 }
 
-localpass::GatherResult MonteCarloGather::Irradiance(const Vec3& x, const Vec3& n) const {
+localpass::GatherResult MonteCarloGather::Irradiance(const Vec3& x, const Vec3& n,
+                                                     int /*face*/) const {
   const std::uint64_t h = HashPoint(x, n, seed_);
   const std::vector<octree::Patch>& patches = octree_->patches();
   Vec3 sum(0.0);

@@ -54,7 +54,7 @@ class MonteCarloGather final : public localpass::Gather {
 
   // The estimate at x with normal n (unit). GatherStats: patches_projected = 0 (no projection),
   // covered = fraction of rays that met a patch. Thread-safe.
-  localpass::GatherResult Irradiance(const Vec3& x, const Vec3& n) const override;
+  localpass::GatherResult Irradiance(const Vec3& x, const Vec3& n, int face) const override;
   std::string name() const override { return "monte-carlo"; }
 
   int rays() const { return rays_; }

@@ -121,14 +121,15 @@ struct BoundedResult {
 
 // Throws nusselt::Error kBadOption for a tolerance that is negative or not finite; what
 // octree::Gatherer throws for x, n.
+// exclude_face: a scene face whose patches the pass leaves out (Gather::Irradiance), or -1.
 BoundedResult BoundedIrradiance(const octree::Octree& octree, const Vec3& x, const Vec3& n,
-                                const BoundedOptions& options);
+                                const BoundedOptions& options, int exclude_face = -1);
 
 // The error-bounded pass as a Gather for Render (name "bounded").
 class BoundedGather final : public Gather {
  public:
   BoundedGather(std::shared_ptr<const octree::Octree> octree, const BoundedOptions& options);
-  GatherResult Irradiance(const Vec3& x, const Vec3& n) const override;
+  GatherResult Irradiance(const Vec3& x, const Vec3& n, int face) const override;
   std::string name() const override { return "bounded"; }
 
  private:
@@ -141,7 +142,7 @@ class OctreeGather final : public Gather {
  public:
   explicit OctreeGather(std::shared_ptr<const octree::Octree> octree)
       : octree_(std::move(octree)) {}
-  GatherResult Irradiance(const Vec3& x, const Vec3& n) const override;
+  GatherResult Irradiance(const Vec3& x, const Vec3& n, int face) const override;
   std::string name() const override { return "exact"; }
 
  private:

@@ -67,8 +67,14 @@ struct GatherResult {
 class Gather {
  public:
   virtual ~Gather() = default;
-  // H at x with normal n (unit). Must be callable from several threads at once.
-  virtual GatherResult Irradiance(const Vec3& x, const Vec3& n) const = 0;
+  // H at x with normal n (unit). Must be callable from several threads at once. face: the scene
+  // face x lies on (the face a primary ray hit), or -1 for a point on no face. A gather may leave
+  // that face out altogether (neither projected nor occluding): x lies in its plane, so it
+  // contributes nothing and hides nothing, and leaving it out keeps a hit point a few ulps
+  // behind the rounded plane of one of its patches (or a non-planar face's own pieces) from
+  // covering x's hemisphere from behind. The octree passes do; the brute force, the reference,
+  // does not (its exact side rules on the face's own plane see it edge-on).
+  virtual GatherResult Irradiance(const Vec3& x, const Vec3& n, int face) const = 0;
   // What the frame's JSON calls it ("brute-force", "exact", "bounded").
   virtual std::string name() const = 0;
 };
@@ -79,7 +85,7 @@ class BruteForceGather final : public Gather {
  public:
   explicit BruteForceGather(std::shared_ptr<const scene::ExactScene> exact)
       : exact_(std::move(exact)) {}
-  GatherResult Irradiance(const Vec3& x, const Vec3& n) const override;
+  GatherResult Irradiance(const Vec3& x, const Vec3& n, int face) const override;
   std::string name() const override { return "brute-force"; }
 
  private:

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "curves/error_stats.h"
@@ -102,6 +103,65 @@ TEST(MonteCarloGather, AgreesWithTheExactGatherWithinItsStatisticalError) {
   // Deterministic: the same point gives the same estimate.
   EXPECT_EQ(mc.Irradiance(Vec3(1.0, 0.0, 0.5), Vec3(0, 1, 0)).H,
             mc.Irradiance(Vec3(1.0, 0.0, 0.5), Vec3(0, 1, 0)).H);
+}
+
+// Form factor from a differential area to a parallel rectangle a x b whose corner lies on the
+// area's normal at distance h (Howell's catalogue, configuration B-3):
+//   F = 1/(2 pi) [A/sqrt(1+A^2) atan(B/sqrt(1+A^2)) + B/sqrt(1+B^2) atan(A/sqrt(1+B^2))],
+// A = a/h, B = b/h.
+double CornerRectangleFormFactor(double a, double b, double h) {
+  const double A = a / h, B = b / h, sa = std::sqrt(1.0 + A * A), sb = std::sqrt(1.0 + B * B);
+  return (A / sa * std::atan(B / sa) + B / sb * std::atan(A / sb)) / (2.0 * std::numbers::pi);
+}
+
+// The square of half-side r centred at (cx, cy) in the plane z = h, facing -z.
+std::vector<Vec3> SquareFacingDown(double cx, double cy, double r, double h) {
+  return {Vec3(cx - r, cy - r, h), Vec3(cx - r, cy + r, h), Vec3(cx + r, cy + r, h),
+          Vec3(cx + r, cy - r, h)};
+}
+
+TEST(MonteCarloGather, CoplanarFacesShowTheLowerRankAsTheExactPassDoes) {
+  // A rug on a floor, upside down: two coplanar squares facing down at height h over x, the
+  // small "rug" (face 0) inside the large "floor" (face 1). Among coplanar faces the lower rank
+  // (the scene face index) is in front (scene/exact_scene.h), so x sees the rug's B where the
+  // rug is and the floor's around it:
+  //   H.x = F(rug), H.y = F(floor) - F(rug), H.z = 0 (rug B = (1, 0, 0), floor B = (0, 1, 0)),
+  // F of a centred square = 4 corner rectangles (CornerRectangleFormFactor). The two faces'
+  // triangles differ, so the ray caster's t of the same point differs by rounding between them
+  // and its "lower t wins" picked either face at random behind the rug: the estimate of H.x
+  // came out 8 % low here (15 sigma), 40 % behind the living room's rug. Each channel reads 1 or 0
+  // per ray, so its standard deviation is at most sqrt(p (1 - p) / N); the check allows 5 of them
+  // (a chance below 1e-6 to fail for an unbiased estimator).
+  const double h = 0.7, cx = 0.1, cy = 0.2, r_rug = 0.45, r_floor = 1.3;
+  scene::Scene s;
+  s.source = "test:rug";
+  s.materials.push_back(scene::Material{"rug", Vec3(0.0), Vec3(0.0), false, {}});
+  s.faces.push_back(scene::Face{SquareFacingDown(cx, cy, r_rug, h), 0, {}});
+  s.faces.push_back(scene::Face{SquareFacingDown(cx, cy, r_floor, h), 0, {}});
+  octree::OctreeParams p;
+  p.max_patch_size = 0.6;
+  p.max_level = 5;
+  auto o = std::make_shared<octree::Octree>(octree::Octree::Build(s, p));
+  std::vector<scene::SideRadiosity> b;
+  for (const octree::Patch& q : o->patches()) {
+    b.push_back({q.face == 0 ? Vec3(1, 0, 0) : Vec3(0, 1, 0), Vec3(0.0)});
+  }
+  o->Rebound(b);
+  const Vec3 x(cx, cy, 0.0), n(0, 0, 1);
+  const double f_rug = 4.0 * CornerRectangleFormFactor(r_rug, r_rug, h);
+  const double f_floor = 4.0 * CornerRectangleFormFactor(r_floor, r_floor, h);
+  const Vec3 expected(f_rug, f_floor - f_rug, 0.0);
+  // The exact pass (an independent check of the reference rule on the same octree).
+  const Vec3 exact = octree::Gather(*o, x, n).H;
+  EXPECT_NEAR(exact.x, expected.x, 1e-9);
+  EXPECT_NEAR(exact.y, expected.y, 1e-9);
+  const int n_rays = 65536;
+  const Vec3 h_mc = MonteCarloGather(o, n_rays).Irradiance(x, n).H;
+  for (int c = 0; c < 2; ++c) {
+    const double sigma = std::sqrt(expected[c] * (1.0 - expected[c]) / n_rays);
+    EXPECT_NEAR(h_mc[c], expected[c], 5.0 * sigma) << "channel " << c;
+  }
+  EXPECT_EQ(h_mc.z, 0.0);
 }
 
 TEST(MonteCarloGather, RefusesARayCountThatIsNotASquare) {

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <numbers>
 #include <vector>
 
@@ -54,7 +55,92 @@ MonteCarloGather::MonteCarloGather(std::shared_ptr<const octree::Octree> octree,
   }
   raycaster_ = std::make_unique<localpass::Raycaster>(faces);
   const Vec3 extent = faces.empty() ? Vec3(1.0) : hi - lo;
-  tmin_ = kSelfHitT * std::max({extent.x, extent.y, extent.z, 1e-300});
+  const double size = std::max({extent.x, extent.y, extent.z, 1e-300});
+  tmin_ = kSelfHitT * size;
+
+  // The coincident patches of lower rank (monte_carlo.h, "Coplanar faces"). Each patch's plane is
+  // (m, d): m its normal turned so that its first component of magnitude > 1/2 is positive (a unit
+  // vector has one; nearly equal or opposite normals pick the same one and agree on its sign),
+  // d = m . centre. Patches are swept in increasing d; pairs within the tolerance in d, with
+  // normals within it and overlapping boxes, from different faces, are coincident.
+  const std::vector<octree::Patch>& patches = octree_->patches();
+  const std::size_t count = patches.size();
+  const double tol = 0x1.0p-40 * size;
+  struct Plane {
+    Vec3 m{0.0}, lo{0.0}, hi{0.0};
+    double d = 0.0;
+  };
+  std::vector<Plane> planes(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const octree::Patch& p = patches[i];
+    Plane& pl = planes[i];
+    pl.m = p.normal;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(pl.m[k]) > 0.5) {
+        if (pl.m[k] < 0.0) pl.m = -pl.m;
+        break;
+      }
+    }
+    pl.d = glm::dot(pl.m, p.centre);
+    pl.lo = Vec3(INFINITY);
+    pl.hi = Vec3(-INFINITY);
+    for (const Vec3& v : p.vertices) {
+      pl.lo = glm::min(pl.lo, v);
+      pl.hi = glm::max(pl.hi, v);
+    }
+  }
+  std::vector<int> order(count);
+  for (std::size_t i = 0; i < count; ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return planes[static_cast<std::size_t>(a)].d < planes[static_cast<std::size_t>(b)].d;
+  });
+  coincident_.assign(count, {});
+  for (std::size_t a = 0; a < count; ++a) {
+    const auto i = static_cast<std::size_t>(order[a]);
+    for (std::size_t b = a + 1; b < count; ++b) {
+      const auto j = static_cast<std::size_t>(order[b]);
+      if (planes[j].d - planes[i].d > tol) break;
+      if (patches[i].face == patches[j].face) continue;
+      if (glm::dot(planes[i].m, planes[j].m) < 1.0 - 0x1.0p-40) continue;
+      bool overlap = true;
+      for (int k = 0; k < 3; ++k) {
+        overlap = overlap && planes[i].lo[k] <= planes[j].hi[k] + tol &&
+                  planes[j].lo[k] <= planes[i].hi[k] + tol;
+      }
+      if (!overlap) continue;
+      // Ranks are the scene faces (different here): the higher-ranked one lists the other.
+      if (patches[i].face < patches[j].face) {
+        coincident_[j].push_back(static_cast<int>(i));
+      } else {
+        coincident_[i].push_back(static_cast<int>(j));
+      }
+    }
+  }
+  for (std::vector<int>& list : coincident_) {
+    std::sort(list.begin(), list.end(), [&](int a, int b) {
+      const int fa = patches[static_cast<std::size_t>(a)].face,
+                fb = patches[static_cast<std::size_t>(b)].face;
+      return fa != fb ? fa < fb : a < b;
+    });
+  }
+}
+
+bool MonteCarloGather::Contains(int p, const Vec3& q) const {
+  const octree::Patch& patch = octree_->patches()[static_cast<std::size_t>(p)];
+  // Project along the normal's largest axis onto the other two (u, v); crossing-number test.
+  const Vec3 a = glm::abs(patch.normal);
+  const int drop = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+  const std::vector<Vec3>& poly = patch.vertices;
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec3 &pi = poly[i], &pj = poly[j];
+    if ((pi[v] > q[v]) != (pj[v] > q[v])) {
+      const double cross = pi[u] + (q[v] - pi[v]) * (pj[u] - pi[u]) / (pj[v] - pi[v]);
+      if (q[u] < cross) inside = !inside;
+    }
+  }
+  return inside;
 }
 
 Vec3 MonteCarloGather::Direction(const Vec3& n, int m, int i, int j, double ju, double jv) {
@@ -94,8 +180,18 @@ localpass::GatherResult MonteCarloGather::Irradiance(const Vec3& x, const Vec3& 
     const std::optional<localpass::Hit> hit = raycaster_->Intersect(x, w, tmin_);
     if (!hit) continue;
     ++hits;
-    const octree::Patch& p = patches[static_cast<std::size_t>(hit->face)];
-    sum += hit->front ? p.radiosity.front : p.radiosity.back;
+    // Behind coincident faces the lowest rank containing the hit point is seen (monte_carlo.h).
+    int face = hit->face;
+    bool front = hit->front;
+    for (int c : coincident_[static_cast<std::size_t>(face)]) {
+      if (Contains(c, hit->x)) {
+        face = c;
+        front = glm::dot(w, patches[static_cast<std::size_t>(c)].normal) < 0.0;
+        break;
+      }
+    }
+    const octree::Patch& p = patches[static_cast<std::size_t>(face)];
+    sum += front ? p.radiosity.front : p.radiosity.back;
   }
   localpass::GatherResult g;
   g.H = sum / static_cast<double>(rays_);

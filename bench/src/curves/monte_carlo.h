@@ -29,11 +29,27 @@
 // itself, on its own surface: a ray leaving into the hemisphere can meet its own plane only at
 // t ~ 0 (x is a few ulps off it), so hits with t <= kSelfHitT * (scene extent) are not taken
 // (tmin). No real surface lies that close in a scene of axis-aligned boxes on a 1/1024 m grid.
+//
+// ## Coplanar faces
+//
+// Overlapping faces in one plane (the living room's rug on its floor) are ordered by rank, as
+// in the exact pass: the lower rank is in front (scene/exact_scene.h, "Coplanar faces"; a
+// patch's rank is its scene face, Patch::face, as octree/gather.h passes it). The ray caster
+// cannot see that order: its "lower t wins" compares the t of the same point computed in two
+// different triangles, which differ by rounding, so behind the rug it picked the rug or a floor
+// plank at random (40 % of the rays there read the floor: a bias of 13 % in the quick report's
+// worst pixel that no N removes). So each patch keeps the patches of lower rank that are
+// coincident with it (plane normals within 2^-40, offsets within 2^-40 of the scene's extent,
+// bounding boxes overlapping), and a hit on a patch is given to the lowest-ranked of those
+// whose polygon contains the hit point (a crossing test in the plane of its two minor axes; the
+// hit point's own error is a few ulps), read on the side the ray arrives at. A hit on a
+// patch's boundary may go either way: a set of directions of measure zero.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "nusselt/localpass/raycast.h"
 #include "nusselt/localpass/render.h"
@@ -65,7 +81,13 @@ class MonteCarloGather final : public localpass::Gather {
 
  private:
   std::shared_ptr<const octree::Octree> octree_;
+  // Whether the (near-planar) polygon of patch p contains point q, seen along its normal.
+  bool Contains(int p, const Vec3& q) const;
+
   std::unique_ptr<localpass::Raycaster> raycaster_;
+  // coincident_[p]: the patches of lower rank coincident with patch p (see "Coplanar faces"),
+  // by increasing (rank, patch index).
+  std::vector<std::vector<int>> coincident_;
   int rays_ = 0, m_ = 0;
   std::uint64_t seed_ = 1;
   double tmin_ = 0.0;

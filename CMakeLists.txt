@@ -47,8 +47,8 @@ if(NUSSELT_BUILD_VERIFY STREQUAL "ON" OR (NUSSELT_BUILD_VERIFY STREQUAL "AUTO" A
   endif()
   set(nusselt_with_verify ON)
 endif()
-# What the tests, verify/ and bench/ share (test-only; needs MPFR).
-if(NUSSELT_BUILD_TESTS OR nusselt_with_verify)
+# What the tests, verify/, bench/ and the libFuzzer harnesses share (test-only; needs MPFR).
+if(NUSSELT_BUILD_TESTS OR nusselt_with_verify OR NUSSELT_FUZZ)
   add_subdirectory(tests/support)
 endif()
 if(nusselt_with_verify)

@@ -18,7 +18,9 @@
 // - LoadObj with the default options and with permissive ones (allow_non_planar,
 //   allow_missing_materials) either returns or throws nusselt::Error kBadFile whose message names
 //   the OBJ or the MTL file and never says "internal:" (the reader's word for a disagreement of
-//   its two passes, a bug, never the user's mistake); nothing else is thrown, no sanitizer report;
+//   its two passes, a bug, never the user's mistake) unless the input itself does (a message
+//   may quote it: regressions/obj/internal-quoted-from-the-input); nothing else is thrown, no
+//   sanitizer report;
 // - whatever the default options accept, the permissive ones accept with the same faces;
 // - an accepted scene has finite vertices, faces of >= 3 vertices that say their file and line,
 //   material indices in [-1, materials), reflectances in [0, 1], finite non-negative emissions,
@@ -100,6 +102,9 @@ std::string MtlName(std::string_view obj) {
   return "scene.mtl";
 }
 
+// Whether the input contains "internal:" (then a message may quote it).
+bool g_input_says_internal = false;
+
 // Loads with the given options; nullopt-like false when the loader refused the file.
 bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* scene) {
   try {
@@ -110,7 +115,8 @@ bool Load(const std::string& path, const sc::LoadOptions& options, sc::Scene* sc
     if (std::getenv("OBJ_FUZZER_VERBOSE")) std::fprintf(stderr, "obj_fuzzer: %s\n", msg.c_str());
     Expect(e.code() == nusselt::ErrorCode::kBadFile, "error code is not kBadFile: " + msg);
     Expect(msg.find(Folder().string()) != std::string::npos, "error message names no file: " + msg);
-    Expect(msg.find("internal:") == std::string::npos, "an internal error on user input: " + msg);
+    Expect(g_input_says_internal || msg.find("internal:") == std::string::npos,
+           "an internal error on user input: " + msg);
     return false;
   }
 }
@@ -219,6 +225,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t nul = bytes.find('\0');
   const std::string_view obj = bytes.substr(0, nul);
   const bool has_mtl = nul != std::string_view::npos;
+  g_input_says_internal = bytes.find("internal:") != std::string_view::npos;
   const fs::path& dir = Folder();
   const std::string path = (dir / "scene.obj").string();
   Write(path, obj);

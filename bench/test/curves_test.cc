@@ -156,7 +156,7 @@ TEST(MonteCarloGather, CoplanarFacesShowTheLowerRankAsTheExactPassDoes) {
   EXPECT_NEAR(exact.x, expected.x, 1e-9);
   EXPECT_NEAR(exact.y, expected.y, 1e-9);
   const int n_rays = 65536;
-  const Vec3 h_mc = MonteCarloGather(o, n_rays).Irradiance(x, n).H;
+  const Vec3 h_mc = MonteCarloGather(o, n_rays).Irradiance(x, n, -1).H;
   for (int c = 0; c < 2; ++c) {
     const double sigma = std::sqrt(expected[c] * (1.0 - expected[c]) / n_rays);
     EXPECT_NEAR(h_mc[c], expected[c], 5.0 * sigma) << "channel " << c;

@@ -116,9 +116,15 @@ VoxelContribution Gatherer::ProjectLeaf(int v, std::vector<PatchContribution>* p
       taken.push_back(id);
       const Patch& patch = octree.patches()[static_cast<std::size_t>(id)];
       if (patch.face == s_->exclude_face) return true;
-      // The side rules of scene::Irradiance (exact_scene.cc): decided on the piece's plane triple;
-      // a piece x lies in the plane of, or with a vertex at x, is edge-on.
-      const robust::Sign side = robust::Orient(piece.plane[0], piece.plane[1], piece.plane[2], x);
+      // The side rules of scene::Irradiance (exact_scene.cc): the side x sees is decided on the
+      // plane of the scene face's input points (Patch::plane), not on the piece's (whose triple
+      // is made of the patch's rounded cut vertices): x in that plane sees the piece edge-on, and
+      // a piece whose own vertices put x on the other side (x within rounding distance of it) is
+      // skipped. Deciding on the piece's plane made a hit point a few ulps in front of a face
+      // see the back of a coincident face's patch (CornellBox-Original.obj's tall box repeats
+      // its front face) covering the whole hemisphere: H = 0 where brute force sees the lamp.
+      // A piece with a vertex at x is edge-on too.
+      const robust::Sign side = robust::Orient(patch.plane[0], patch.plane[1], patch.plane[2], x);
       if (side == robust::Sign::Zero) return true;
       if (std::find(piece.vertices.begin(), piece.vertices.end(), x) != piece.vertices.end()) {
         return true;

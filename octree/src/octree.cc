@@ -2,6 +2,7 @@
 #include "nusselt/octree/octree.h"
 
 #include <algorithm>
+#include <array>
 
 #include <cmath>
 #include <glm/common.hpp>
@@ -27,6 +28,7 @@ struct WVertex {
 struct WPolygon {
   std::vector<WVertex> v;
   int face = -1;
+  std::array<Vec3, 3> plane{};  // Patch::plane: of the convex piece of the face it was cut from
   int source = -1;  // Rebuilt: the patch of the previous octree it lies in (-1: not known yet)
 };
 
@@ -34,6 +36,20 @@ bool LexLess(const Vec3& u, const Vec3& w) {
   if (u.x != w.x) return u.x < w.x;
   if (u.y != w.y) return u.y < w.y;
   return u.z < w.z;
+}
+
+// Exact: (b - a) x (c - a) != 0. Each component of the cross product is the 2D orientation of the
+// projection onto a coordinate plane: Orient of the projected points and the first one lifted by
+// 1 along the dropped axis (an exact offset, so the determinant is the 2D one).
+bool NotCollinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 pa = a, pb = b, pc = c;
+    pa[axis] = pb[axis] = pc[axis] = 0.0;
+    Vec3 lifted = pa;
+    lifted[axis] = 1.0;
+    if (robust::Orient(pa, pb, pc, lifted) != robust::Sign::Zero) return true;
+  }
+  return false;
 }
 
 // The line two vertices share (see WVertex), or {-1, -1}.
@@ -82,6 +98,7 @@ void Cut(const WPolygon& in, int k, double c, std::span<const Vec3> original, WP
   below->v.clear();
   above->v.clear();
   below->face = above->face = in.face;
+  below->plane = above->plane = in.plane;
   below->source = above->source = in.source;
   const std::size_t m = in.v.size();
   bool any_below = false, any_above = false;
@@ -226,6 +243,15 @@ class OctreeBuilder {
       for (const std::vector<Vec3>& piece : pieces) {
         WPolygon w;
         w.face = static_cast<int>(fi);
+        // Patch::plane: the first triple v0, vi, vi+1 of the piece that is not collinear (as
+        // PolygonBsp picks a ScenePolygon's, so the side rule is scene::Irradiance's). A convex
+        // piece of ConvexPieces has one: it is not degenerate.
+        for (std::size_t i = 1; i + 1 < piece.size(); ++i) {
+          if (NotCollinear(piece[0], piece[i], piece[i + 1])) {
+            w.plane = {piece[0], piece[i], piece[i + 1]};
+            break;
+          }
+        }
         for (const Vec3& p : piece) {
           // Its index among the face's vertices (pieces use input vertices only).
           const auto it = std::find(f.vertices.begin(), f.vertices.end(), p);
@@ -464,6 +490,7 @@ class OctreeBuilder {
       Patch p;
       for (const WVertex& v : w.v) p.vertices.push_back(v.p);
       p.face = w.face;
+      p.plane = w.plane;
       const scene::Face& f = sc.faces[static_cast<std::size_t>(w.face)];
       const Vec3 fn = NewellNormal(f.vertices);
       p.normal = fn / Length(fn);

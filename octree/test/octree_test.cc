@@ -195,6 +195,46 @@ TEST(Octree, GatherEqualsBruteForce) {
   }
 }
 
+// Points on a face that another face repeats (CornellBox-Original.obj's tall box: its "Bottom
+// Face", line 155, reuses the front face's vertices, line 148), as the ray caster computes them: a
+// few ulps in front of the face's exact plane, but behind the planes of the patches cut from it at
+// the lattice planes (their cut vertices are rounded). Brute force decides each side on the face's
+// input points and sees both faces edge-on; the octree must too, whether or not the face x lies
+// on is left out (the duplicate is not), else the duplicate's patch, seen from behind at distance
+// ~0, covers the whole hemisphere and H = 0.
+TEST(Octree, GatherOnARepeatedFaceEqualsBruteForce) {
+  scene::Scene s;
+  s.source = "test:repeated-face";
+  s.materials.push_back(scene::Material{"box", Vec3(0.7), Vec3(0.0), false, {}});
+  s.materials.push_back(scene::Material{"lamp", Vec3(0.8), Vec3(17.0, 12.0, 4.0), false, {}});
+  const std::vector<Vec3> front = {Vec3(0.04, 0.00, -0.09), Vec3(0.04, 1.20, -0.09),
+                                   Vec3(-0.53, 1.20, 0.09), Vec3(-0.53, 0.00, 0.09)};
+  s.faces.push_back(scene::Face{front, 0, {}});  // face 0
+  s.faces.push_back(scene::Face{front, 0, {}});  // face 1: the same vertices again
+  s.faces.push_back(scene::Face{{Vec3(-0.24, 1.98, 0.16), Vec3(-0.24, 1.98, -0.22),
+                                 Vec3(0.23, 1.98, -0.22), Vec3(0.23, 1.98, 0.16)},
+                                1,
+                                {}});  // the lamp, facing down
+  const scene::ExactScene exact(s, Direct(s));
+  const Octree o = Octree::Build(s, OctreeParams{});
+  const Vec3 n(0.3011313679370973, 0.0, 0.9535826651341416);
+  // Hit points of CornellBox-Original.obj's 48 x 36 --camera 0,1,3.9,0,1,0,0,1,0,40 render.
+  const Vec3 xs[] = {Vec3(-0.2753328506063604, 0.803333678138314, 0.009578794928324343),
+                     Vec3(-0.19790239126630602, 0.24797091318803693, -0.014872929073798096),
+                     Vec3(-0.04008434729217966, 0.9599156527078204, -0.06471020611825905)};
+  for (const Vec3& x : xs) {
+    const scene::PointIrradiance r = scene::Irradiance(exact, x, n);
+    ASSERT_GT(r.H.y, 0.0);  // the lamp is in view
+    for (const int exclude : {-1, 0, 1}) {
+      const GatherResult g = Gather(o, x, n, {.exclude_face = exclude});
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(g.H[c], r.H[c], 1e-12 * r.H[c]) << x.x << " exclude " << exclude;
+      }
+      EXPECT_NEAR(g.covered, r.covered, 1e-12) << x.x << " exclude " << exclude;
+    }
+  }
+}
+
 TEST(Octree, RebuiltKeepsTheRadiosityFunction) {
   const scene::Scene s = Room();
   OctreeParams p{0.7, 2.0, 6};

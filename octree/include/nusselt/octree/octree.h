@@ -87,7 +87,15 @@ struct Patch {
   // Closed polygon, counter-clockwise seen from the front of its face; neighbours' vertices on
   // its edges are included (see the file comment). Not necessarily exactly planar.
   std::vector<Vec3> vertices;
-  int face = -1;              // the scene face it is part of (its index in Scene::faces)
+  int face = -1;  // the scene face it is part of (its index in Scene::faces)
+  // Three INPUT vertices of the face (of the exactly planar convex piece of it,
+  // face_decomposition.h ConvexPieces, that the patch was cut from), spanning its plane,
+  // counter-clockwise seen from the front: the plane scene::Irradiance decides the side of the face
+  // on. The patch's own cut vertices are rounded, so its plane is off the face's by a few ulps; the
+  // gather decides which side x sees (front, back, or edge-on in the plane) on this triple, like
+  // brute force, and so a point on the face a few ulps in front of it is not behind its patches
+  // (gather.h).
+  std::array<Vec3, 3> plane{};
   Vec3 centre{0.0};           // area centroid (a measurement), on the face up to rounding
   Vec3 normal{0.0};           // unit normal of the face's front side (a measurement)
   double area = 0.0;          // scene units squared (a measurement)

@@ -96,6 +96,22 @@ if(NUSSELT_BUILD_TESTS)
                      --samples 20 --threads 2)
     set_tests_properties(localpass.exact_vs_brute_living_room PROPERTIES
       PASS_REGULAR_EXPRESSION "\nOK\n" TIMEOUT 120)
+    # The same at the must-show's full size on the Cornell box (48 x 36, 200 pixels): its tall
+    # box repeats its front face (OBJ line 155), which once made the octree see a coincident
+    # patch from behind (octree/src/gather.cc). Skipped (ctest: 77) without the shared scenes.
+    set(_cornell ${NUSSELT_SCENES_DIR}/cornell-box/CornellBox-Original.obj)
+    if(EXISTS ${_cornell})
+      add_test(NAME localpass.exact_vs_brute_cornell_box
+               COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_exact_vs_brute.py
+                       ${_cornell} --nusselt $<TARGET_FILE:nusselt> --threads 2 --
+                       --allow-non-planar --camera 0,1,3.9,0,1,0,0,1,0,40)
+      set_tests_properties(localpass.exact_vs_brute_cornell_box PROPERTIES
+        PASS_REGULAR_EXPRESSION "\nOK\n" TIMEOUT 120)
+    else()
+      add_test(NAME localpass.exact_vs_brute_cornell_box
+               COMMAND Python3::Interpreter -c "print('missing ${_cornell}'); raise SystemExit(77)")
+      set_tests_properties(localpass.exact_vs_brute_cornell_box PROPERTIES SKIP_RETURN_CODE 77)
+    endif()
   endif()
 
   # `nusselt info` and `nusselt radiosity`: a run on a tiny scene, then bad input, one row per

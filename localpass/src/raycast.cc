@@ -23,17 +23,43 @@ struct RayFrame {
 };
 
 struct Raycaster::Candidate {
-  double t = std::numeric_limits<double>::infinity();
-  int face = std::numeric_limits<int>::max();
+  double t = 0.0;
+  int face = 0;
   std::size_t triangle = 0;
   double b0 = 0.0, b1 = 0.0, b2 = 0.0;  // barycentrics of v[0], v[1], v[2]
+};
+
+namespace {
+
+// Relative slack of the coplanar rule (raycast.h, "Coplanar faces"): a hit with rounded t below
+// Reach(t_best) is kept for the rule, and nodes entered before it are still visited.
+constexpr double kCoplanarSlack = 0x1p-20;
+
+double Reach(double t) { return t + kCoplanarSlack * std::fabs(t); }
+
+}  // namespace
+
+// The hits of one ray seen so far: the nearest (lower t, then lower face, then lower triangle)
+// and every hit with t < Reach(nearest t), among them the nearest itself. Both are functions of
+// the set of triangles offered, whatever their order, so the BVH and the brute-force loop agree.
+struct Raycaster::Search {
+  Candidate best;
   bool found = false;
-  // Strictly better than the current best: lower t, then lower face, then lower triangle.
-  bool Beats(double t2, int face2, std::size_t tri2) const {
-    if (!found) return true;
-    if (t2 != t) return t2 < t;
-    if (face2 != face) return face2 < face;
-    return tri2 < triangle;
+  std::vector<Candidate> near;
+
+  // t beyond which no hit can change the answer.
+  double Limit(double tmax) const { return found ? std::min(tmax, Reach(best.t)) : tmax; }
+
+  void Offer(const Candidate& c) {
+    if (found && !(c.t < Reach(best.t))) return;
+    near.push_back(c);
+    const bool beats = !found || (c.t != best.t         ? c.t < best.t
+                                  : c.face != best.face ? c.face < best.face
+                                                        : c.triangle < best.triangle);
+    if (!beats) return;
+    best = c;
+    found = true;
+    std::erase_if(near, [&](const Candidate& e) { return !(e.t < Reach(best.t)); });
   }
 };
 
@@ -234,8 +260,8 @@ int Raycaster::Build(std::size_t begin, std::size_t end, int depth) {
   return index;
 }
 
-bool Raycaster::TestTriangle(std::size_t i, const RayFrame& r, double tmin, double tmax,
-                             Candidate& best) const {
+bool Raycaster::HitTriangle(std::size_t i, const RayFrame& r, double tmin, double tmax,
+                            Candidate* hit) const {
   const Triangle& tri = triangles_[i];
   const Vec3 a = tri.v[0] - r.o, b = tri.v[1] - r.o, c = tri.v[2] - r.o;
   const double ax = a[r.kx] - r.sx * a[r.kz], ay = a[r.ky] - r.sy * a[r.kz];
@@ -252,14 +278,24 @@ bool Raycaster::TestTriangle(std::size_t i, const RayFrame& r, double tmin, doub
   const double az = r.sz * a[r.kz], bz = r.sz * b[r.kz], cz = r.sz * c[r.kz];
   const double t = (u * az + v * bz + w * cz) / det;
   if (!(t > tmin) || !(t < tmax)) return false;
-  if (!best.Beats(t, tri.face, i)) return false;
-  best.t = t;
-  best.face = tri.face;
-  best.triangle = i;
-  best.b0 = u / det;
-  best.b1 = v / det;
-  best.b2 = w / det;
-  best.found = true;
+  hit->t = t;
+  hit->face = tri.face;
+  hit->triangle = i;
+  hit->b0 = u / det;
+  hit->b1 = v / det;
+  hit->b2 = w / det;
+  return true;
+}
+
+bool Raycaster::Coplanar(std::size_t i, std::size_t j) const {
+  const std::array<Vec3, 3>& p = triangles_[i].v;
+  const std::array<Vec3, 3>& q = triangles_[j].v;
+  for (const Vec3& x : p) {
+    if (robust::Orient(x, q[0], q[1], q[2]) != robust::Sign::Zero) return false;
+  }
+  for (const Vec3& x : q) {
+    if (robust::Orient(x, p[0], p[1], p[2]) != robust::Sign::Zero) return false;
+  }
   return true;
 }
 
@@ -284,14 +320,30 @@ void KeepOnTheOriginsSide(const Vec3& origin, const Vec3& a, const Vec3& b, cons
 
 }  // namespace
 
-std::optional<Hit> Raycaster::Finish(const Candidate& best) const {
-  if (!best.found) return std::nullopt;
-  const Triangle& tri = triangles_[best.triangle];
+std::optional<Hit> Raycaster::Finish(const Vec3& origin, const Vec3& direction,
+                                     const Search& search) const {
+  if (!search.found) return std::nullopt;
+  // The coplanar rule (raycast.h): among the hits within the slack whose triangles lie exactly in
+  // the nearest hit's plane, the lowest face wins, then its lowest t, then its lowest triangle.
+  // Hits of the nearest face itself or of higher faces cannot win, so only lower faces are tested
+  // (by exact predicates, which cost something only for them).
+  const Candidate& nearest = search.best;
+  const Candidate* win = &nearest;
+  for (const Candidate& e : search.near) {
+    if (e.face >= nearest.face || !(e.t < Reach(nearest.t))) continue;
+    const bool lower = e.face != win->face ? e.face < win->face
+                       : e.t != win->t     ? e.t < win->t
+                                           : e.triangle < win->triangle;
+    if (lower && Coplanar(e.triangle, nearest.triangle)) win = &e;
+  }
+  const Triangle& tri = triangles_[win->triangle];
   Hit h;
-  h.face = best.face;
-  h.t = best.t;
-  h.x = best.b0 * tri.v[0] + best.b1 * tri.v[1] + best.b2 * tri.v[2];
+  h.face = win->face;
+  h.t = win->t;
+  h.x = win->b0 * tri.v[0] + win->b1 * tri.v[1] + win->b2 * tri.v[2];
   h.normal = glm::normalize(glm::cross(tri.v[1] - tri.v[0], tri.v[2] - tri.v[0]));
+  h.front = glm::dot(direction, h.normal) < 0.0;
+  KeepOnTheOriginsSide(origin, tri.v[0], tri.v[1], tri.v[2], &h.x);
   return h;
 }
 
@@ -311,8 +363,9 @@ void CheckRay(const Vec3& o, const Vec3& d) {
 std::optional<Hit> Raycaster::Intersect(const Vec3& origin, const Vec3& direction, double tmin,
                                         double tmax) const {
   CheckRay(origin, direction);
-  Candidate best;
   if (nodes_.empty()) return std::nullopt;
+  Search search;
+  Candidate hit;
   const RayFrame r = MakeFrame(origin, direction);
   // Explicit stack of node indices (a vector: the depth of a SAH tree has no useful bound).
   std::vector<int> stack;
@@ -322,10 +375,14 @@ std::optional<Hit> Raycaster::Intersect(const Vec3& origin, const Vec3& directio
     const Node& node = nodes_[static_cast<std::size_t>(stack.back())];
     stack.pop_back();
     double enter = 0.0;
-    if (!HitBox(r, node.lo, node.hi, tmin, best.found ? best.t : tmax, &enter)) continue;
+    // Pruned at Limit, not at the best t: a coplanar triangle of a lower face whose rounded t is
+    // a little beyond the best one must still be seen (raycast.h, "Coplanar faces").
+    if (!HitBox(r, node.lo, node.hi, tmin, search.Limit(tmax), &enter)) continue;
     if (node.count > 0) {
       for (int k = 0; k < node.count; ++k) {
-        TestTriangle(static_cast<std::size_t>(node.first + k), r, tmin, tmax, best);
+        if (HitTriangle(static_cast<std::size_t>(node.first + k), r, tmin, tmax, &hit)) {
+          search.Offer(hit);
+        }
       }
       continue;
     }
@@ -340,28 +397,19 @@ std::optional<Hit> Raycaster::Intersect(const Vec3& origin, const Vec3& directio
       stack.push_back(far);
     }
   }
-  std::optional<Hit> h = Finish(best);
-  if (h) {
-    h->front = glm::dot(direction, h->normal) < 0.0;
-    const auto& v = triangles_[best.triangle].v;
-    KeepOnTheOriginsSide(origin, v[0], v[1], v[2], &h->x);
-  }
-  return h;
+  return Finish(origin, direction, search);
 }
 
 std::optional<Hit> Raycaster::IntersectBruteForce(const Vec3& origin, const Vec3& direction,
                                                   double tmin, double tmax) const {
   CheckRay(origin, direction);
-  Candidate best;
+  Search search;
+  Candidate hit;
   const RayFrame r = MakeFrame(origin, direction);
-  for (std::size_t i = 0; i < triangles_.size(); ++i) TestTriangle(i, r, tmin, tmax, best);
-  std::optional<Hit> h = Finish(best);
-  if (h) {
-    h->front = glm::dot(direction, h->normal) < 0.0;
-    const auto& v = triangles_[best.triangle].v;
-    KeepOnTheOriginsSide(origin, v[0], v[1], v[2], &h->x);
+  for (std::size_t i = 0; i < triangles_.size(); ++i) {
+    if (HitTriangle(i, r, tmin, tmax, &hit)) search.Offer(hit);
   }
-  return h;
+  return Finish(origin, direction, search);
 }
 
 }  // namespace nusselt::localpass

@@ -28,8 +28,34 @@
 // zero edge value counts as inside for both, so a ray cannot slip between them. A ray through an
 // edge or a vertex therefore hits at least one of the triangles there (possibly several: then the
 // lower t wins, ties go to the lower face index, then to the lower triangle, so the answer does
-// not depend on the BVH's layout). Node boxes are widened by 2^-30 of the scene's extent so that
-// a triangle the rounded test accepts is never hidden by a box the rounded slab test rejects.
+// not depend on the BVH's layout; coplanar faces are the exception, below). Node boxes are widened
+// by 2^-30 of the scene's extent so that a triangle the rounded test accepts is never hidden by a
+// box the rounded slab test rejects.
+//
+// ## Coplanar faces
+//
+// Faces that overlap in one plane (the living room's rug, face 0, on its floor planks) have no
+// front-to-back order of their own; the project's rule (scene/exact_scene.h, "Coplanar faces") is
+// that the LOWER face index is in front, and the exact passes follow it. The ray caster does too,
+// where "lower t wins" would not: the ray meets both triangles at the same point, but its t is
+// rounded differently in each (different vertices, different edge functions), so the winner would
+// be a coin toss pixel by pixel (a speckled rug: about 41 % of its pixels at 160 x 120 showed the
+// floor). The rule, as a function of the set of triangles the rounded test accepts:
+//   1. the nearest hit N is the lowest (t, face, triangle), as above;
+//   2. among the hits with t < t_N + 2^-20 |t_N| whose triangle lies EXACTLY in N's plane
+//      (robust::Orient of each triangle's vertices against the other's three is Zero; exact
+//      coplanarity, never a tolerance on planes), together with N, the lowest face wins, then
+//      its lowest t, then its lowest triangle; that triangle gives Hit::t, x, normal and front
+//      (its own orientation: coplanar faces may face opposite ways).
+// Faces that are nearly but not exactly coplanar (a picture 1 mm off its wall) keep "lower t
+// wins": they have a real order, which the exact passes see as well. The slack 2^-20 only bounds
+// how far the coplanar triangle's rounded t may lie beyond t_N; the rounding of t for one point
+// in two triangles is a few ulps times the ray's condition (1 / sine of its angle with the plane),
+// so only a ray within about 2^-30 rad of grazing the plane can lose the rule, and then it gets a
+// face of that plane by the lower t. The BVH prunes a node only when the ray enters it beyond
+// t_N + 2^-20 |t_N| (not beyond t_N), so it sees every such hit and agrees with the brute-force
+// loop for every ray. A ray through an edge shared by two different planes (floor and wall) hits
+// both and step 1 picks one: both are right there.
 //
 // ## The hit
 //
@@ -102,12 +128,18 @@ class Raycaster {
     int count;    // leaf: number of triangles (> 0); inner: 0
     int axis;     // inner: the split axis (children visited nearer first)
   };
-  struct Candidate;  // a hit being considered (raycast.cc)
+  struct Candidate;  // one triangle's hit (raycast.cc)
+  struct Search;     // the hits of one ray that can still win (raycast.cc)
 
   int Build(std::size_t begin, std::size_t end, int depth);
-  bool TestTriangle(std::size_t i, const RayFrame& ray, double tmin, double tmax,
-                    Candidate& best) const;
-  std::optional<Hit> Finish(const Candidate& best) const;
+  // The watertight test of triangle i: true and *hit filled when tmin < t < tmax.
+  bool HitTriangle(std::size_t i, const RayFrame& ray, double tmin, double tmax,
+                   Candidate* hit) const;
+  // Triangles i and j lie in one plane, decided exactly (robust::Orient of each one's vertices
+  // against the other's three).
+  bool Coplanar(std::size_t i, std::size_t j) const;
+  // The winner of the hits found (the coplanar rule, the file comment) as a Hit.
+  std::optional<Hit> Finish(const Vec3& origin, const Vec3& direction, const Search& search) const;
 
   std::vector<Triangle> triangles_;
   std::vector<Node> nodes_;

@@ -42,24 +42,42 @@ double Reach(double t) { return t + kCoplanarSlack * std::fabs(t); }
 // The hits of one ray seen so far: the nearest (lower t, then lower face, then lower triangle)
 // and every hit with t < Reach(nearest t), among them the nearest itself. Both are functions of
 // the set of triangles offered, whatever their order, so the BVH and the brute-force loop agree.
+// The near hits live in a small inline buffer (a ray rarely has more than a few) and overflow
+// into a vector.
 struct Raycaster::Search {
+  static constexpr std::size_t kInline = 8;
   Candidate best;
   bool found = false;
-  std::vector<Candidate> near;
+  std::array<Candidate, kInline> few;
+  std::size_t count = 0;  // entries of `few` in use
+  std::vector<Candidate> more;
 
   // t beyond which no hit can change the answer.
   double Limit(double tmax) const { return found ? std::min(tmax, Reach(best.t)) : tmax; }
 
   void Offer(const Candidate& c) {
     if (found && !(c.t < Reach(best.t))) return;
-    near.push_back(c);
+    if (count < kInline) {
+      few[count++] = c;
+    } else {
+      more.push_back(c);
+    }
     const bool beats = !found || (c.t != best.t         ? c.t < best.t
                                   : c.face != best.face ? c.face < best.face
                                                         : c.triangle < best.triangle);
     if (!beats) return;
     best = c;
     found = true;
-    std::erase_if(near, [&](const Candidate& e) { return !(e.t < Reach(best.t)); });
+    const auto out = [&](const Candidate& e) { return !(e.t < Reach(best.t)); };
+    count = static_cast<std::size_t>(std::remove_if(few.begin(), few.begin() + count, out) -
+                                     few.begin());
+    std::erase_if(more, out);
+  }
+
+  template <typename F>
+  void ForEachNear(F&& f) const {
+    for (std::size_t k = 0; k < count; ++k) f(few[k]);
+    for (const Candidate& e : more) f(e);
   }
 };
 
@@ -329,13 +347,13 @@ std::optional<Hit> Raycaster::Finish(const Vec3& origin, const Vec3& direction,
   // (by exact predicates, which cost something only for them).
   const Candidate& nearest = search.best;
   const Candidate* win = &nearest;
-  for (const Candidate& e : search.near) {
-    if (e.face >= nearest.face || !(e.t < Reach(nearest.t))) continue;
+  search.ForEachNear([&](const Candidate& e) {
+    if (e.face >= nearest.face || !(e.t < Reach(nearest.t))) return;
     const bool lower = e.face != win->face ? e.face < win->face
                        : e.t != win->t     ? e.t < win->t
                                            : e.triangle < win->triangle;
     if (lower && Coplanar(e.triangle, nearest.triangle)) win = &e;
-  }
+  });
   const Triangle& tri = triangles_[win->triangle];
   Hit h;
   h.face = win->face;

@@ -37,10 +37,10 @@
 // Faces that overlap in one plane (the living room's rug, face 0, on its floor planks) have no
 // front-to-back order of their own; the project's rule (scene/exact_scene.h, "Coplanar faces") is
 // that the LOWER face index is in front, and the exact passes follow it. The ray caster does too,
-// where "lower t wins" would not: the ray meets both triangles at the same point, but its t is
-// rounded differently in each (different vertices, different edge functions), so the winner would
-// be a coin toss pixel by pixel (a speckled rug: about 41 % of its pixels at 160 x 120 showed the
-// floor). The rule, as a function of the set of triangles the rounded test accepts:
+// where "lower t wins" alone would not: the ray meets both triangles at the same point, but its t
+// is rounded differently in each (different vertices, different edge functions), so the winner
+// would change from pixel to pixel. The rule, as a function of the set of triangles the rounded
+// test accepts:
 //   1. the nearest hit N is the lowest (t, face, triangle), as above;
 //   2. among the hits with t < t_N + 2^-20 |t_N| whose triangle lies EXACTLY in N's plane
 //      (robust::Orient of each triangle's vertices against the other's three is Zero; exact
@@ -49,13 +49,16 @@
 //      (its own orientation: coplanar faces may face opposite ways).
 // Faces that are nearly but not exactly coplanar (a picture 1 mm off its wall) keep "lower t
 // wins": they have a real order, which the exact passes see as well. The slack 2^-20 only bounds
-// how far the coplanar triangle's rounded t may lie beyond t_N; the rounding of t for one point
-// in two triangles is a few ulps times the ray's condition (1 / sine of its angle with the plane),
-// so only a ray within about 2^-30 rad of grazing the plane can lose the rule, and then it gets a
-// face of that plane by the lower t. The BVH prunes a node only when the ray enters it beyond
+// how far the coplanar triangle's rounded t may lie beyond t_N; the relative rounding of t for
+// one point in two triangles is a few ulps divided by the sine of the ray's angle with the plane
+// (the edge functions' absolute errors over a determinant that shrinks with that sine), so only a
+// ray within about 2^-30 rad of grazing the plane can lose the rule, and then it gets a face of
+// that plane by the lower t. The BVH prunes a node only when the ray enters it beyond
 // t_N + 2^-20 |t_N| (not beyond t_N), so it sees every such hit and agrees with the brute-force
 // loop for every ray. A ray through an edge shared by two different planes (floor and wall) hits
-// both and step 1 picks one: both are right there.
+// both and step 1 picks one: both are right there. Regression inputs: raycast_test.cc,
+// LowerOfCoplanarOverlappingFacesWins (a square inside a larger one in a tilted plane) and
+// LivingRoomRugCoversTheFloor (every camera ray at the rug reports face 0).
 //
 // ## The hit
 //

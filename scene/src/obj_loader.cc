@@ -348,9 +348,10 @@ class MtlReader : public tinyobj::MaterialReader {
     std::vector<std::string_view> t = Tokens(l);
     if (t.empty()) return;
     if (t[0] == "newmtl" && t.size() >= 2) {
-      // As tinyobjloader: the name is the rest of the line.
+      // As tinyobjloader: the name is the rest of the line after the ONE whitespace character
+      // that follows "newmtl" (further leading whitespace belongs to the name).
       std::string_view n = l.substr(l.find("newmtl") + 6);
-      while (!n.empty() && (n.front() == ' ' || n.front() == '\t')) n.remove_prefix(1);
+      if (!n.empty() && (n.front() == ' ' || n.front() == '\t')) n.remove_prefix(1);
       scanned_.push_back(Scanned{std::string(n), Vec3(0.0), Vec3(0.0), SourceLocation{file, line}});
       return;
     }
